@@ -10,6 +10,8 @@
 # 2 threads, and reports the medians of
 #   particle-steps/s = N * steps / loop time   (LAMMPS: its "Loop time", i.e. the run only)
 #   peak RSS per particle = (sum over ranks of the peak RSS) / N   (GNU time, %M)
+#   and (peak RSS - start-up RSS) / N, the start-up RSS being that of the code run with no
+#   particles (`dem keys`; `lmp -in /dev/null` on as many ranks): what the particles cost
 # with the Siloscope/LAMMPS ratio and the parallel efficiency P(T)/(T P(1)), as a Markdown
 # table; then the physics after the run (apparent mass, sigma_zz profile) of both codes, and,
 # with --seed-packings, the scatter of LAMMPS's results over packings of other seeds (one
@@ -92,13 +94,12 @@ run_lammps() {  # ranks rundir [datafile]
 }
 
 # ------------------------------------------------------------------ one Siloscope run
-# >>>>>>>>>>>>>>>>>>>>>>>>>>>>>>  PLACEHOLDER for the lead  <<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<
-# Must print "particle_steps_per_s peak_rss_kB" on stdout (return non-zero to skip), and
-# leave in $2/profile.csv a profile with the columns of bench/lammps/analyse_run.py
-# (z_lo,z_hi,sigma_zz_volume,...) and in $2/mapp.txt the apparent mass after the run.
-# The run must use the same packing ($PACKING), the same NSTEPS, VW, skin 0.3 and rebuild
-# rule (any bead moved > skin/2), dt = 1e-4, `landry`, mu = mu_w = 0.5 (bench/silo_bench.toml).
-# Time the stepping loop only (not start-up/IO), as LAMMPS's "Loop time" does.
+# Prints "particle_steps_per_s peak_rss_kB" on stdout (non-zero return: skipped), and leaves in
+# $2/profile.csv the last sample's sigma_zz(z) (the columns of bench/lammps/analyse_run.py that
+# dem measures the same way: z_lo,z_hi,sigma_zz_volume,phi_volume) and in $2/mapp.txt the
+# apparent mass after the run. Same packing ($PACKING), NSTEPS, VW, skin 0.3 and rebuild rule
+# (any bead moved > skin/2), dt = 1e-4, `landry`, mu = mu_w = 0.5 (bench/silo_bench.toml).
+# The rate is the stepping loop's own (not start-up/IO), as LAMMPS's "Loop time" is.
 run_siloscope() {  # threads rundir
   local t="$1" d="$2"
   local dem="$ROOT/build/bin/dem" toml="$ROOT/bench/silo_bench.toml"
@@ -114,13 +115,37 @@ run_siloscope() {  # threads rundir
   local rss wall rate
   read -r rss wall < "$d/time.txt"
   rate=$(sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s/\1/p' "$d/out.txt" | tail -1)
+  "$PY" - "$d/tmp.h5" "$d" <<'EOF' || return 1
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    o = f["observables"]
+    edges = o["slab_edges"][()]
+    s = o["sigma_zz/value"][-1]
+    phi = o["volume_fraction/value"][-1]
+    mapp = o["apparent_mass/value"][-1]
+    t = o["apparent_mass/time"][-1]
+np.savetxt(sys.argv[2] + "/profile.csv", np.column_stack([edges[:-1], edges[1:], s, phi]),
+           delimiter=",", header="z_lo,z_hi,sigma_zz_volume,phi_volume", comments="")
+open(sys.argv[2] + "/mapp.txt", "w").write("%.6g (floor force / g at t = %.4g tau)\n" % (mapp, t))
+EOF
   awk -v p="$rate" -v r="$rss" 'BEGIN {printf "%.6g %d\n", p, r}'
 }
-# >>>>>>>>>>>>>>>>>>>>>>>>>>>>>>  end of placeholder  <<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<<
 
 # ------------------------------------------------------------------ the runs, alternating
 RES="$WORK/results.txt"
 : > "$RES"
+# Start-up RSS of each code with no particles (libraries, MPI, runtime): the peak minus this,
+# per particle, is the memory the particles cost (the total per particle falls with N).
+for t in $THREADS; do
+  mkdir -p "$WORK/startup"; rm -f "$WORK/startup"/lmp.*
+  (cd "$WORK/startup" && mpirun --allow-run-as-root --oversubscribe -np "$t" \
+      "$LDIR/rss_wrap.sh" "$WORK/startup/lmp" "$LMP" -in /dev/null -log none -screen none)
+  echo "startup lammps $t $(cat "$WORK/startup"/lmp.* | awk '{s+=$1} END {print s}')" >> "$RES"
+  if [ "$RUN_SILO" = 1 ] && [ -x "$ROOT/build/bin/dem" ]; then
+    /usr/bin/time -f "%M" -o "$WORK/startup/dem" "$ROOT/build/bin/dem" keys > /dev/null
+    echo "startup siloscope $t $(cat "$WORK/startup/dem")" >> "$RES"
+  fi
+done
 echo "packing $PACKING  N=$NATOMS  NSTEPS=$NSTEPS  reps=$REPS  threads/ranks: $THREADS"
 for rep in $(seq 1 "$REPS"); do
   for t in $THREADS; do
@@ -130,7 +155,7 @@ for rep in $(seq 1 "$REPS"); do
       if r=$(run_siloscope "$t" "$WORK/silo_t${t}_rep$rep"); then
         echo "siloscope $t $r" >> "$RES"; echo "rep $rep  Siloscope  T=$t : $r"
       else
-        echo "rep $rep  Siloscope  T=$t : skipped (placeholder run_siloscope not available)"
+        echo "rep $rep  Siloscope  T=$t : skipped (no build/bin/dem or bench/silo_bench.toml)"
       fi
     fi
   done
@@ -140,28 +165,34 @@ done
 "$PY" - "$RES" "$NATOMS" <<'EOF'
 import sys, statistics as st
 res, n = sys.argv[1], int(sys.argv[2])
-runs = {}
+runs, startup = {}, {}
 for line in open(res):
-    code, t, ps, rss = line.split()
+    w = line.split()
+    if w[0] == "startup":
+        startup[(w[1], int(w[2]))] = float(w[3])
+        continue
+    code, t, ps, rss = w
     runs.setdefault((code, int(t)), []).append((float(ps), float(rss)))
 med = {k: (st.median(p for p, _ in v), st.median(r for _, r in v), len(v)) for k, v in runs.items()}
 threads = sorted({t for _, t in med})
-print("\n| code | threads / MPI ranks | particle-steps/s (median) | runs | parallel efficiency | peak RSS / particle (bytes) |")
-print("|---|---|---|---|---|---|")
+print("\n| code | threads / MPI ranks | particle-steps/s (median) | runs | parallel efficiency | peak RSS / particle (bytes) | (peak - start-up RSS) / particle (bytes) |")
+print("|---|---|---|---|---|---|---|")
 for code, name in (("siloscope", "Siloscope"), ("lammps", "LAMMPS")):
     for t in threads:
         if (code, t) not in med:
-            print("| %s | %d | n/a | 0 | n/a | n/a |" % (name, t)); continue
+            print("| %s | %d | n/a | 0 | n/a | n/a | n/a |" % (name, t)); continue
         ps, rss, k = med[(code, t)]
         eff = ps / (t * med[(code, 1)][0]) if (code, 1) in med else float("nan")
-        print("| %s | %d | %.4g | %d | %.2f | %.0f |" % (name, t, ps, k, eff, rss * 1024.0 / n))
+        base = startup.get((code, t), float("nan"))
+        print("| %s | %d | %.4g | %d | %.2f | %.0f | %.0f |" % (name, t, ps, k, eff, rss * 1024.0 / n,
+                                                            (rss - base) * 1024.0 / n))
 for t in threads:
     if ("siloscope", t) in med and ("lammps", t) in med:
-        print("| ratio Siloscope/LAMMPS | %d | %.3f | | | %.3f |" % (
+        print("| ratio Siloscope/LAMMPS | %d | %.3f | | | %.3f | |" % (
             t, med[("siloscope", t)][0] / med[("lammps", t)][0],
             med[("siloscope", t)][1] / med[("lammps", t)][1]))
     else:
-        print("| ratio Siloscope/LAMMPS | %d | n/a | | | n/a |" % t)
+        print("| ratio Siloscope/LAMMPS | %d | n/a | | | n/a | |" % t)
 EOF
 
 # ------------------------------------------------------------------ physics after the run
@@ -183,7 +214,7 @@ print("  sigma_zz(z) Siloscope - LAMMPS over %d slabs: max |diff| %.4g, rms %.4g
 EOF
   [ -f "$S/mapp.txt" ] && echo "  Siloscope M_app $(cat "$S/mapp.txt")"
 else
-  echo "  Siloscope: no profile (placeholder)"
+  echo "  Siloscope: no profile (its run was skipped)"
 fi
 if [ -n "$SEED_PACKINGS" ]; then
   echo "Scatter between seeds (LAMMPS, 1 rank, same NSTEPS and wall speed):"

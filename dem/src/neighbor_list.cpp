@@ -104,7 +104,9 @@ std::vector<CarriedContact> active_contacts(const PairList& pairs,
 
 void NeighborList::rebuild(const Particles& particles, double skin,
                            const std::vector<std::uint32_t>* new_to_old) {
-  build(particles, skin, active_contacts(pairs_, new_to_old, particles.size()));
+  std::vector<CarriedContact> carried = active_contacts(pairs_, new_to_old, particles.size());
+  pairs_ = PairList{};  // the old list is not needed any more: peak memory is one list, not two
+  build(particles, skin, carried);
 }
 
 void NeighborList::rebuild_with_history(const Particles& particles, double skin,
@@ -170,8 +172,8 @@ void NeighborList::build(const Particles& particles, double skin,
   next.partner.resize(total);
   next.shear.assign(total, Vec3::Zero());
   next.force.assign(total, Vec3::Zero());
-  next.torque_axis.assign(total, Vec3::Zero());
-  next.half_overlap.assign(total, 0.0);
+  next.torque_on_partner.assign(total, Vec3::Zero());
+  next.touching.assign(total, 0);
 
   // Rows of the carried contacts, for the merge below.
   std::vector<std::uint32_t> carried_start(n + 1, 0);
@@ -190,6 +192,7 @@ void NeighborList::build(const Particles& particles, double skin,
       while (p < next.row_start[i + 1] && next.partner[p] < carried[c].second) ++p;
       if (p < next.row_start[i + 1] && next.partner[p] == carried[c].second) {
         next.shear[p] = carried[c].shear;
+        next.touching[p] = 1;  // forces are zero until the next evaluation; the history is not
       } else {
         ++lost;  // cannot happen for a touching pair: it is within the cut-off
       }

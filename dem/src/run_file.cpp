@@ -124,14 +124,16 @@ void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>
 
 // The full restart state, in the engine's internal order (bit-identical continuation).
 void write_checkpoint(h5::File& f, const Protocol& protocol) {
-  const SimulationState st = protocol.simulation().state();
+  // Written from the engine's own arrays, not from a state() copy: the end of a run is its
+  // memory peak otherwise.
+  const Simulation& sim = protocol.simulation();
   const ProtocolPosition pos = protocol.position();
   const std::string g = "/checkpoint";
   f.make_group(g);
   f.attribute(g, "complete", protocol.finished() ? 1.0 : 0.0);
-  f.attribute(g, "time", st.time);
-  f.attribute(g, "step", std::vector<std::int64_t>{st.step});
-  f.attribute(g, "rebuilds", std::vector<std::int64_t>{st.rebuilds});
+  f.attribute(g, "time", sim.time());
+  f.attribute(g, "step", std::vector<std::int64_t>{sim.step_index()});
+  f.attribute(g, "rebuilds", std::vector<std::int64_t>{sim.rebuild_count()});
   f.attribute(g, "stage", std::vector<std::int64_t>{pos.stage});
   f.attribute(g, "stage_start_step", std::vector<std::int64_t>{pos.stage_start_step});
   f.attribute(g, "inserted", std::vector<std::int64_t>{pos.inserted});
@@ -139,7 +141,7 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   std::vector<std::int64_t> batches(protocol.batch_samples().begin(), protocol.batch_samples().end());
   f.write(g + "/batch_samples", batches, {batches.size()});
   f.write_string(g + "/rng_state", pos.rng_state);
-  const Particles& p = st.particles;
+  const Particles& p = sim.particles();
   write_vectors(f, g + "/particles/position", p.position);
   write_vectors(f, g + "/particles/velocity", p.velocity);
   write_vectors(f, g + "/particles/angular_velocity", p.angular_velocity);
@@ -148,13 +150,19 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   f.write(g + "/particles/radius", p.radius, {p.size()}, true);
   f.write(g + "/particles/mass", p.mass, {p.size()}, true);
   f.write(g + "/particles/id", p.id, {p.size()}, true);
-  write_vectors(f, g + "/position_at_build", st.position_at_build);
+  write_vectors(f, g + "/position_at_build", sim.position_at_build());
   std::vector<std::int64_t> first, second;
   std::vector<Vec3> shear;
-  for (const auto& c : st.pair_history) {
-    first.push_back(c.first);
-    second.push_back(c.second);
-    shear.push_back(c.shear);
+  {
+    const std::vector<NeighborList::SeedContact> history = sim.pair_history();
+    first.reserve(history.size());
+    second.reserve(history.size());
+    shear.reserve(history.size());
+    for (const auto& c : history) {
+      first.push_back(c.first);
+      second.push_back(c.second);
+      shear.push_back(c.shear);
+    }
   }
   f.write(g + "/pairs/first", first, {first.size()});
   f.write(g + "/pairs/second", second, {second.size()});
@@ -162,10 +170,12 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   std::vector<double> wall_position, wall_velocity;
   for (std::size_t w = 0; w < kWallCount; ++w) {
     const std::string name(kWallNames[w]);
-    write_vectors(f, g + "/walls/" + name + "_shear", st.wall_shear[w]);
-    write_vectors(f, g + "/walls/" + name + "_force", st.wall_force[w]);
-    wall_position.push_back(st.wall_position[w]);
-    wall_velocity.insert(wall_velocity.end(), {st.wall_velocity[w].x(), st.wall_velocity[w].y(), st.wall_velocity[w].z()});
+    const WallKind kind = static_cast<WallKind>(w);
+    write_vectors(f, g + "/walls/" + name + "_shear", sim.wall_shear(kind));
+    write_vectors(f, g + "/walls/" + name + "_force", sim.wall_force_on_particles(kind));
+    const Wall& wall = sim.wall(kind);
+    wall_position.push_back(wall.position);
+    wall_velocity.insert(wall_velocity.end(), {wall.velocity.x(), wall.velocity.y(), wall.velocity.z()});
   }
   f.write(g + "/walls/position", wall_position, {kWallCount});
   f.write(g + "/walls/velocity", wall_velocity, {kWallCount, 3});

@@ -61,64 +61,96 @@ void Simulation::compute_forces() {
   const auto& a = particles_.radius;
   const auto& m = particles_.mass;
 
-  // Pass 1: every pair once, results stored with the pair (no two threads write one place).
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-      const std::uint32_t j = pl.partner[k];
-      const Vec3 d = x[i] - x[j];
-      const double r_sq = d.squaredNorm();
-      const double contact = a[i] + a[j];
-      if (r_sq >= contact * contact) {
-        pl.shear[k].setZero();  // contact open: history deleted
-        pl.force[k].setZero();
-        pl.torque_axis[k].setZero();
-        pl.half_overlap[k] = 0.0;
-        continue;
-      }
-      const double r = std::sqrt(r_sq);
-      ContactState c;
-      c.normal = d / r;
-      c.overlap = contact - r;
-      const double h = 0.5 * c.overlap;
-      c.relative_velocity = v[i] - v[j] - ((a[i] - h) * w[i] + (a[j] - h) * w[j]).cross(c.normal);
-      c.hertz_diameter = a[i] + a[j];  // the mean diameter; d for equal beads
-      c.effective_mass = m[i] * m[j] / (m[i] + m[j]);
-      const ContactForce f = hertz_history_force(law, c, pl.shear[k], dt);
-      pl.shear[k] = f.shear;
-      pl.force[k] = f.normal_force + f.tangential_force;
-      pl.torque_axis[k] = c.normal.cross(f.tangential_force);
-      pl.half_overlap[k] = h;
-    }
-  }
-
-  // Pass 2: each particle gathers its pairs (as i and as j), gravity and its wall contacts.
-  std::array<ContactParameters, kWallCount> wall_law;
-  for (std::size_t k = 0; k < kWallCount; ++k) {
-    wall_law[k] = law;
-    wall_law[k].mu = settings_.walls[k].mu;
-  }
+  // Pass 1: every pair once, results stored with the pair for the partner j (no two threads write
+  // one place); the row's own side (gravity, then the forces on i in row order) is summed here.
   const Vec3 g = settings_.gravity;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = m[i] * g;
     Vec3 t = Vec3::Zero();
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-      f += pl.force[k];
-      t -= (a[i] - pl.half_overlap[k]) * pl.torque_axis[k];
+    // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
+    // mispredicted every other pair. The row is first sifted without a branch into the pairs
+    // that touch, which then go through the kernel in row order (same sums, same bits).
+    constexpr std::uint32_t kChunk = 64;
+    std::uint32_t touching[kChunk];
+    for (std::uint32_t chunk = pl.row_start[i]; chunk < pl.row_start[i + 1]; chunk += kChunk) {
+      const std::uint32_t chunk_end = std::min(chunk + kChunk, pl.row_start[i + 1]);
+      std::uint32_t count = 0;
+      for (std::uint32_t k = chunk; k < chunk_end; ++k) {
+        const std::uint32_t j = pl.partner[k];
+        const double contact = a[i] + a[j];
+        const bool touches = (x[i] - x[j]).squaredNorm() < contact * contact;
+        touching[count] = k;
+        count += touches;
+        // Contact open: history deleted. A pair that was open at the last evaluation too holds
+        // zeros already (PairList::touching), so this is rare and well predicted (one integer
+        // comparison: "touched then, not now").
+        if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
+          pl.shear[k].setZero();
+          pl.force[k].setZero();
+          pl.torque_on_partner[k].setZero();
+          pl.touching[k] = 0;
+        }
+      }
+      for (std::uint32_t q = 0; q < count; ++q) {
+        const std::uint32_t k = touching[q];
+        const std::uint32_t j = pl.partner[k];
+        const Vec3 d = x[i] - x[j];
+        const double r = std::sqrt(d.squaredNorm());
+        const double contact = a[i] + a[j];
+        ContactState c;
+        c.normal = d / r;
+        c.overlap = contact - r;
+        const double h = 0.5 * c.overlap;
+        c.relative_velocity = v[i] - v[j] - ((a[i] - h) * w[i] + (a[j] - h) * w[j]).cross(c.normal);
+        c.hertz_diameter = contact;  // the mean diameter; d for equal beads
+        c.effective_mass = m[i] * m[j] / (m[i] + m[j]);
+        const ContactForce cf = hertz_history_force(law, c, pl.shear[k], dt);
+        const Vec3 force = cf.normal_force + cf.tangential_force;
+        const Vec3 torque_axis = c.normal.cross(cf.tangential_force);
+        pl.shear[k] = cf.shear;
+        pl.force[k] = force;
+        // Torques about each centre with the contact point mid-overlap (lever_arm): on i
+        // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
+        pl.torque_on_partner[k] = (a[j] - h) * torque_axis;
+        pl.touching[k] = 1;
+        f += force;
+        t -= (a[i] - h) * torque_axis;
+      }
     }
+    particles_.force[i] = f;
+    particles_.torque[i] = t;
+  }
+
+  // Pass 2: each particle adds its pairs as partner j (in a fixed order) and its wall contacts.
+  std::array<ContactParameters, kWallCount> wall_law;
+  std::array<std::size_t, kWallCount> enabled{};
+  std::size_t enabled_count = 0;
+  for (std::size_t k = 0; k < kWallCount; ++k) {
+    wall_law[k] = law;
+    wall_law[k].mu = settings_.walls[k].mu;
+    if (settings_.walls[k].enabled) enabled[enabled_count++] = k;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = particles_.force[i];
+    Vec3 t = particles_.torque[i];
     for (std::uint32_t q = pl.incoming_start[i]; q < pl.incoming_start[i + 1]; ++q) {
       const std::uint32_t k = pl.incoming_pair[q];
       f -= pl.force[k];
-      t -= (a[i] - pl.half_overlap[k]) * pl.torque_axis[k];
+      t -= pl.torque_on_partner[k];
     }
-    for (std::size_t k = 0; k < kWallCount; ++k) {
+    for (std::size_t e = 0; e < enabled_count; ++e) {
+      const std::size_t k = enabled[e];
       const Wall& wall = settings_.walls[k];
-      if (!wall.enabled) continue;
       const auto [gap, normal] = wall.surface(x[i]);
       if (gap >= a[i]) {
-        wall_shear_[k][i].setZero();
-        wall_force_[k][i].setZero();
+        // Contact open: history deleted (a load is cheaper than two stores for the many beads
+        // that were not touching this wall either).
+        if (wall_force_[k][i] != Vec3::Zero() || wall_shear_[k][i] != Vec3::Zero()) {
+          wall_shear_[k][i].setZero();
+          wall_force_[k][i].setZero();
+        }
         continue;
       }
       // The wall is the contact partner j with infinite mass (physics.md, Walls).
@@ -195,12 +227,7 @@ SimulationState Simulation::state() const {
   SimulationState st;
   st.particles = particles_;
   st.position_at_build = position_at_build_;
-  const PairList& pl = neighbors_.pairs();
-  const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
-      if (pl.shear[k].squaredNorm() != 0.0)
-        st.pair_history.push_back({static_cast<std::uint32_t>(i), pl.partner[k], pl.shear[k]});
+  st.pair_history = pair_history();
   st.wall_shear = wall_shear_;
   st.wall_force = wall_force_;
   for (std::size_t w = 0; w < kWallCount; ++w) {
@@ -209,8 +236,22 @@ SimulationState Simulation::state() const {
   }
   st.time = time_;
   st.step = step_;
-  st.rebuilds = static_cast<std::int64_t>(neighbors_.rebuild_count());
+  st.rebuilds = rebuild_count();
   return st;
+}
+
+std::vector<NeighborList::SeedContact> Simulation::pair_history() const {
+  const PairList& pl = neighbors_.pairs();
+  const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < pl.pair_count(); ++k) count += pl.shear[k].squaredNorm() != 0.0;
+  std::vector<NeighborList::SeedContact> history;
+  history.reserve(count);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+      if (pl.shear[k].squaredNorm() != 0.0)
+        history.push_back({static_cast<std::uint32_t>(i), pl.partner[k], pl.shear[k]});
+  return history;
 }
 
 void Simulation::restore(const SimulationState& st) {

@@ -10,6 +10,14 @@ namespace siloscope::dem {
 
 using Vec3 = Eigen::Vector3d;
 
+// The kernel runs once per contact per step inside the force loop; GCC otherwise keeps it out of
+// line (a call, and an 80-byte result through memory, per contact: measured, bench/README.md).
+#if defined(__GNUC__)
+#define SILOSCOPE_HOT_INLINE [[gnu::always_inline]] inline
+#else
+#define SILOSCOPE_HOT_INLINE inline
+#endif
+
 // Material constants of one kind of contact (particle-particle, or particle-wall with that wall's
 // friction). Units: k in m g/d, gamma in 1/tau, all per physics.md.
 struct ContactParameters {
@@ -44,7 +52,7 @@ struct ContactForce {
 
 // Rotates the stored shear displacement into the plane normal to `normal`, keeping its length
 // (the contact frame turns with the pair; physics.md "kept in the current tangent plane").
-inline Vec3 rotate_into_tangent_plane(const Vec3& shear, const Vec3& normal) {
+SILOSCOPE_HOT_INLINE Vec3 rotate_into_tangent_plane(const Vec3& shear, const Vec3& normal) {
   const double length_sq = shear.squaredNorm();
   if (length_sq == 0.0) return shear;
   Vec3 projected = shear - shear.dot(normal) * normal;
@@ -55,7 +63,7 @@ inline Vec3 rotate_into_tangent_plane(const Vec3& shear, const Vec3& normal) {
 
 // Paper eqs. 4-5 with the Coulomb cap. `shear` is the history from the previous step; the result
 // carries the history to store. dt is the step over which v_t accumulates into the history.
-inline ContactForce hertz_history_force(const ContactParameters& p, const ContactState& c,
+SILOSCOPE_HOT_INLINE ContactForce hertz_history_force(const ContactParameters& p, const ContactState& c,
                                         const Vec3& shear, double dt) {
   const Vec3& n = c.normal;
   const double vn = c.relative_velocity.dot(n);

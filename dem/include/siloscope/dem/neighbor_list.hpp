@@ -28,8 +28,10 @@ struct PairList {
   std::vector<std::uint32_t> partner;
   std::vector<Vec3> shear;        // Delta s_t of i relative to j; zero when not in contact
   std::vector<Vec3> force;        // force on i from the last evaluation (on j: minus it)
-  std::vector<Vec3> torque_axis;  // n x F_t; torque on i is -(a_i - h) times it, on j -(a_j - h)
-  std::vector<double> half_overlap;  // h = delta / 2: the contact point is mid-overlap
+  std::vector<Vec3> torque_on_partner;  // torque on j: -(a_j - h) n x F_t is minus this, h = delta/2
+  // 1 while the pair touched at the last evaluation; 0 means shear, force and torque_on_partner
+  // are all zero (so an open pair that stays open needs no store).
+  std::vector<std::uint8_t> touching;
   // The same pairs seen from j: for each particle the indices of pairs where it is the partner.
   std::vector<std::uint32_t> incoming_start;
   std::vector<std::uint32_t> incoming_pair;

@@ -86,6 +86,11 @@ class Simulation {
   template <class Visitor>
   void for_each_pair_contact(Visitor&& visit) const;
 
+  // The pieces of state() without copying the particles (the run file writes them in place).
+  std::vector<NeighborList::SeedContact> pair_history() const;  // contacts with history, by index
+  const std::vector<Vec3>& position_at_build() const { return position_at_build_; }
+  std::int64_t rebuild_count() const { return static_cast<std::int64_t>(neighbors_.rebuild_count()); }
+
   SimulationState state() const;
   // Continues from `state`; the walls' friction stays that of this simulation's settings.
   void restore(const SimulationState& state);
