@@ -104,7 +104,7 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
     e.z.push_back(0.5 * (first.slab_edges[k] + first.slab_edges[k + 1]));
 
   std::vector<std::vector<double>> sigma_seeds;
-  std::vector<double> m_app_seeds;
+  std::vector<double> m_app_seeds, wall_share_seeds, pair_share_seeds;
   e.sigma_zz.assign(slabs, 0.0);
   e.phi.assign(slabs, 0.0);
   e.sigma_rr.assign(slabs, 0.0);
@@ -160,6 +160,8 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
     e.m_fill += m_fill / static_cast<double>(runs.size());
     e.wall_coulomb_share += wall_share / static_cast<double>(runs.size());
     e.pair_coulomb_share += pair_share / static_cast<double>(runs.size());
+    wall_share_seeds.push_back(wall_share);
+    pair_share_seeds.push_back(pair_share);
   }
   const double n = static_cast<double>(runs.size());
   auto standard_error = [&](auto value, double mean) {
@@ -173,6 +175,10 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
     e.sigma_zz_se[k] = standard_error([&](std::size_t r) { return sigma_seeds[r][k]; }, e.sigma_zz[k]);
   for (double m : m_app_seeds) e.m_app += m / n;
   e.m_app_se = standard_error([&](std::size_t r) { return m_app_seeds[r]; }, e.m_app);
+  e.wall_coulomb_share_se =
+      standard_error([&](std::size_t r) { return wall_share_seeds[r]; }, e.wall_coulomb_share);
+  e.pair_coulomb_share_se =
+      standard_error([&](std::size_t r) { return pair_share_seeds[r]; }, e.pair_coulomb_share);
   for (double zs : e.z_surface_seeds) e.z_surface += zs / n;
   // Batch filling curves, when every seed has one of the same length.
   bool batches = !first.batch_filling_mass.empty();

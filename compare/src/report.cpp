@@ -57,7 +57,9 @@ std::string json_string(const std::string& s) {
 struct Row {
   double mu_w, d, r_over_d, seeds, l_over_r, l_over_r_err, k, k_err, a, a_err, chi2_j, chi2_vc,
       delta_aic, rms_j, rms_vc, max_j, k_jaky, k_rankine, k_walker, k_meas, mobilisation, friction_ratio,
-      m_app, m_app_err, m_fill, m_sat, m_sat_err, wall_share, balance;
+      m_app, m_app_err, m_fill, m_sat, m_sat_err, sigma_sat, sigma_sat_err, wall_share,
+      wall_share_err, pair_share, pair_share_err, balance;
+  bool sat_extrapolated = false;  // l beyond the fitted depth: sigma_sat is an extrapolation
   std::string weights, verdict, reason;
 };
 
@@ -95,16 +97,23 @@ Row row_of(const PointResult& p) {
   r.m_app = e.m_app * d3;
   r.m_app_err = e.m_app_se * d3;
   r.m_fill = e.m_fill * d3;
-  r.m_sat = r.m_sat_err = std::nan("");
+  r.m_sat = r.m_sat_err = r.sigma_sat = r.sigma_sat_err = std::nan("");
   if (c.apparent_mass) {
     for (const FittedParameter& q : c.apparent_mass->parameters)
       if (q.name == "l") {
         const double area_rho = e.rho * M_PI * e.radius * e.radius;
         r.m_sat = area_rho * q.value * d3;
         r.m_sat_err = area_rho * q.uncertainty * d3;
+        // Saturation stress rho g l (g = 1) in the fixed unit: stress scales as d.
+        r.sigma_sat = e.rho * q.value * p.diameter;
+        r.sigma_sat_err = e.rho * q.uncertainty * p.diameter;
+        r.sat_extrapolated = q.value > c.window.h_max;
       }
   }
   r.wall_share = e.wall_coulomb_share;
+  r.wall_share_err = e.wall_coulomb_share_se;
+  r.pair_share = e.pair_coulomb_share;
+  r.pair_share_err = e.pair_coulomb_share_se;
   r.balance = e.balance_rms;
   r.weights = std::string(to_string(c.janssen.weights));
   r.verdict = c.verdict;
@@ -145,7 +154,9 @@ std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
   lines.push_back("units: d is the bead diameter in the fixed length unit; a in that unit; "
                   "k = R/(2 mu_w l); k meas = median sigma_rr/sigma_zz at the wall; f wall = median "
                   "|tau_rz|/(mu_w sigma_rr) at the wall (Janssen: 1; fitted k ~ f k meas); "
-                  "M in units of the d = 1 bead mass");
+                  "M in units of the d = 1 bead mass; sigma_sat = rho g l (m g/d^2 of the d = 1 bead), from "
+                  "the apparent-mass fit ('(l > column)': not saturated, l beyond the fitted depth); Coulomb wall/pair = share of cylinder / particle-particle "
+                  "contacts with |F_t| >= (1 - 1e-3) mu |F_n|; errors are standard errors over seeds");
   return lines;
 }
 
@@ -178,8 +189,9 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
   if (format == Format::markdown) {
     for (const std::string& l : lines) out << "> " << l << "\n";
     out << "\n| mu_w | d | R/d | seeds | l/R | k | a | chi2/dof J | chi2/dof VC | dAIC | RMS J | "
-           "k Jaky | k Rankine | k Walker | k meas | f wall | M_app/M_fill | verdict |\n"
-           "|---:|---:|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+           "k Jaky | k Rankine | k Walker | k meas | f wall | M_app/M_fill | sigma_sat | Coulomb wall | "
+           "Coulomb pair | verdict |\n"
+           "|---:|---:|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---|\n";
     for (const Row& r : rows)
       out << "| " << general(r.mu_w) << " | " << general(r.d) << " | " << general(r.r_over_d)
           << " | " << r.seeds << " | " << with_error(r.l_over_r, r.l_over_r_err, 2) << " | "
@@ -188,8 +200,12 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
           << " | " << fixed(100 * r.rms_j, 1) << "% | " << fixed(r.k_jaky, 2) << " | "
           << fixed(r.k_rankine, 2) << " | " << (std::isnan(r.k_walker) ? "n/a" : fixed(r.k_walker, 2))
           << " | " << fixed(r.k_meas, 2) << " | " << fixed(r.friction_ratio, 2) << " | "
-          << fixed(r.m_app / r.m_fill, 3) << " | "
-          << r.verdict << " |\n";
+          << with_error(r.m_app / r.m_fill, r.m_app_err / r.m_fill, 3) << " | "
+          << (r.sat_extrapolated ? std::string("(l > column)")
+                                 : with_error(r.sigma_sat, r.sigma_sat_err, 2))
+          << " | "
+          << with_error(r.wall_share, r.wall_share_err, 3) << " | "
+          << with_error(r.pair_share, r.pair_share_err, 4) << " | " << r.verdict << " |\n";
     return out.str();
   }
   if (format == Format::csv) {
@@ -197,13 +213,15 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
     out << "mu_w,d,R_over_d,seeds,l_over_R,l_over_R_err,k,k_err,a,a_err,chi2dof_janssen,"
            "chi2dof_vc,delta_aic,rms_janssen,rms_vc,max_rel_janssen,k_jaky,k_rankine_active,"
            "k_walker,k_measured,wall_mobilisation,wall_friction_ratio,m_app,m_app_err,m_fill,m_sat,m_sat_err,"
-           "wall_coulomb_share,balance_rms,weights,verdict\n";
+           "sigma_sat,sigma_sat_err,wall_coulomb_share,wall_coulomb_share_err,pair_coulomb_share,"
+           "pair_coulomb_share_err,balance_rms,weights,verdict\n";
     for (const Row& r : rows) {
       for (double v : {r.mu_w, r.d, r.r_over_d, r.seeds, r.l_over_r, r.l_over_r_err, r.k, r.k_err,
                        r.a, r.a_err, r.chi2_j, r.chi2_vc, r.delta_aic, r.rms_j, r.rms_vc, r.max_j,
                        r.k_jaky, r.k_rankine, r.k_walker, r.k_meas, r.mobilisation,
                        r.friction_ratio, r.m_app,
-                       r.m_app_err, r.m_fill, r.m_sat, r.m_sat_err, r.wall_share, r.balance})
+                       r.m_app_err, r.m_fill, r.m_sat, r.m_sat_err, r.sigma_sat, r.sigma_sat_err,
+                       r.wall_share, r.wall_share_err, r.pair_share, r.pair_share_err, r.balance})
         out << general(v, 6) << ",";
       out << r.weights << "," << r.verdict << "\n";
     }
@@ -224,7 +242,9 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
         {"max_rel_janssen", r.max_j}, {"k_jaky", r.k_jaky}, {"k_rankine_active", r.k_rankine},
         {"k_walker", r.k_walker}, {"k_measured", r.k_meas}, {"wall_mobilisation", r.mobilisation},
         {"wall_friction_ratio", r.friction_ratio}, {"m_app", r.m_app}, {"m_app_err", r.m_app_err}, {"m_fill", r.m_fill}, {"m_sat", r.m_sat},
-        {"m_sat_err", r.m_sat_err}, {"wall_coulomb_share", r.wall_share},
+        {"m_sat_err", r.m_sat_err}, {"sigma_sat", r.sigma_sat}, {"sigma_sat_err", r.sigma_sat_err},
+        {"wall_coulomb_share", r.wall_share}, {"wall_coulomb_share_err", r.wall_share_err},
+        {"pair_coulomb_share", r.pair_share}, {"pair_coulomb_share_err", r.pair_share_err},
         {"balance_rms", r.balance}};
     for (const auto& [name, value] : fields) out << "\"" << name << "\": " << json_number(value) << ", ";
     const CaseAnalysis& c = p.analysis;
@@ -279,7 +299,9 @@ void write_summary(const std::filesystem::path& path, const std::vector<PointRes
           {"k_measured", r.k_meas}, {"wall_mobilisation", r.mobilisation},
           {"wall_friction_ratio", r.friction_ratio}, {"m_app", r.m_app},
           {"m_app_err", r.m_app_err}, {"m_fill", r.m_fill}, {"m_sat", r.m_sat},
-          {"m_sat_err", r.m_sat_err}, {"wall_coulomb_share", r.wall_share},
+          {"m_sat_err", r.m_sat_err}, {"sigma_sat", r.sigma_sat}, {"sigma_sat_err", r.sigma_sat_err},
+          {"wall_coulomb_share", r.wall_share}, {"wall_coulomb_share_err", r.wall_share_err},
+          {"pair_coulomb_share", r.pair_share}, {"pair_coulomb_share_err", r.pair_share_err},
           {"balance_rms", r.balance}, {"z_surface", c.ensemble.z_surface * p.diameter},
           {"phi_bulk", c.ensemble.phi_bulk}, {"h_min", c.window.h_min * p.diameter},
           {"h_max", c.window.h_max * p.diameter}};

@@ -102,6 +102,20 @@ TEST_F(TinySweep, FromFilesGroupsSeedsIntoOnePoint) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].analysis.ensemble.seeds, 2u);
   EXPECT_EQ(stage, "settle");
+  // Coulomb shares: the mean of the seeds and, for two seeds, the standard error |a - b| / 2.
+  std::vector<sc::Ensemble> alone;
+  for (std::size_t s = 0; s < 2; ++s)
+    alone.push_back(sc::analyze_files({run_->cases[0][s].run_path().string()}, {}, false,
+                                      small_window(), &stage)[0].analysis.ensemble);
+  const sc::Ensemble& both = rows[0].analysis.ensemble;
+  EXPECT_DOUBLE_EQ(both.wall_coulomb_share, 0.5 * (alone[0].wall_coulomb_share + alone[1].wall_coulomb_share));
+  EXPECT_DOUBLE_EQ(both.pair_coulomb_share, 0.5 * (alone[0].pair_coulomb_share + alone[1].pair_coulomb_share));
+  EXPECT_NEAR(both.wall_coulomb_share_se,
+              0.5 * std::abs(alone[0].wall_coulomb_share - alone[1].wall_coulomb_share), 1e-12);
+  EXPECT_NEAR(both.pair_coulomb_share_se,
+              0.5 * std::abs(alone[0].pair_coulomb_share - alone[1].pair_coulomb_share), 1e-12);
+  EXPECT_GT(both.pair_coulomb_share, 0.0);  // a settled packing has some sliding contacts
+  EXPECT_EQ(alone[0].pair_coulomb_share_se, 0.0);  // one seed: no error
 }
 
 TEST_F(TinySweep, MissingAndCorruptRunFiles) {

@@ -37,7 +37,10 @@ struct Ensemble {
   double phi_bulk = 0.0;                        // median phi of the filled slabs, floor excluded
   double rho = 0.0;                             // phi_bulk * bead mass / (pi d^3 / 6)
   double m_app = 0.0, m_app_se = 0.0, m_fill = 0.0;  // floor load / g and N m, means
+  // Shares of cylinder and particle-particle contacts at the Coulomb limit: means and standard
+  // errors over seeds.
   double wall_coulomb_share = 0.0, pair_coulomb_share = 0.0;
+  double wall_coulomb_share_se = 0.0, pair_coulomb_share_se = 0.0;
   // Batch filling (pour.settle_batches): (M_fill, M_app) after each settled batch, mean and
   // standard error over seeds; empty when the runs have none or different batch counts.
   std::vector<double> batch_m_fill, batch_m_app, batch_m_app_se;
