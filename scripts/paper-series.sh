@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 3's measurement series on compare's default small silo (R = 3 d, landry preset), 3 seeds:
 #   1. mu_w series after wall motion (shared packing per seed, the paper's protocol)
-#   2. mu_w series before wall motion (each case poured with its own mu_w)
+#   2. mu_w series before wall motion (each case poured with its own mu_w), and at the end of the
+#      wall motion (no relaxation: the Coulomb shares while the wall still slides)
 #   3. bead-size series at fixed R = 3 (R/d = 10 .. 3), similarity units, mu_w = 0.5, after motion,
 #      and the same before motion (from the shared packings: no extra runs)
 #   4. batch filling M_app(M_fill), 50 beads per batch, seeds 1..3, with `dem analyze`
@@ -23,6 +24,9 @@ if [[ $only == all || $only == mu ]]; then
   "$bin/compare" --mu 0.2..1.0 --seeds $seeds --results "$out/mu_after" --cache "$cache"
   log "mu_w series before wall motion"
   "$bin/compare" --mu 0.2..1.0 --seeds $seeds --before-motion --results "$out/mu_before" --cache "$cache"
+  log "mu_w series at the end of the wall motion (before the stop)"
+  "$bin/compare" --mu 0.2..1.0 --seeds $seeds --dem-set motion.relax_time=0 --results "$out/mu_motion" \
+    --cache "$cache"
 fi
 
 if [[ $only == all || $only == d ]]; then
@@ -50,5 +54,5 @@ if [[ $only == all || $only == batch ]]; then
   for seed in $(seq 1 $seeds); do
     "$bin/dem" analyze "$out/batch/seed$seed.h5" > "$out/batch/seed$seed.analyze.txt"
   done
-  echo "batch filling: $out/batch/seed*.analyze.txt"
+  /usr/bin/python3 "$here/scripts/batch_curve.py" --dem "$bin/dem" "$out"/batch/seed*.h5 | tee "$out/batch/curve.txt"
 fi
