@@ -171,8 +171,7 @@ void NeighborList::build(const Particles& particles, double skin,
   const std::size_t total = next.row_start[n];
   next.partner.resize(total);
   next.shear.assign(total, Vec3::Zero());
-  next.force.assign(total, Vec3::Zero());
-  next.torque_on_partner.assign(total, Vec3::Zero());
+  next.output.assign(total, PairList::Output{});
   next.touching.assign(total, 0);
 
   // Rows of the carried contacts, for the merge below.

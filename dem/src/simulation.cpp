@@ -87,8 +87,8 @@ void Simulation::compute_forces() {
         // comparison: "touched then, not now").
         if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
           pl.shear[k].setZero();
-          pl.force[k].setZero();
-          pl.torque_on_partner[k].setZero();
+          pl.output[k].force.setZero();
+          pl.output[k].torque_on_partner.setZero();
           pl.touching[k] = 0;
         }
       }
@@ -109,10 +109,10 @@ void Simulation::compute_forces() {
         const Vec3 force = cf.normal_force + cf.tangential_force;
         const Vec3 torque_axis = c.normal.cross(cf.tangential_force);
         pl.shear[k] = cf.shear;
-        pl.force[k] = force;
+        pl.output[k].force = force;
         // Torques about each centre with the contact point mid-overlap (lever_arm): on i
         // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
-        pl.torque_on_partner[k] = (a[j] - h) * torque_axis;
+        pl.output[k].torque_on_partner = (a[j] - h) * torque_axis;
         pl.touching[k] = 1;
         f += force;
         t -= (a[i] - h) * torque_axis;
@@ -137,8 +137,9 @@ void Simulation::compute_forces() {
     Vec3 t = particles_.torque[i];
     for (std::uint32_t q = pl.incoming_start[i]; q < pl.incoming_start[i + 1]; ++q) {
       const std::uint32_t k = pl.incoming_pair[q];
-      f -= pl.force[k];
-      t -= pl.torque_on_partner[k];
+      const PairList::Output& out = pl.output[k];
+      f -= out.force;
+      t -= out.torque_on_partner;
     }
     for (std::size_t e = 0; e < enabled_count; ++e) {
       const std::size_t k = enabled[e];

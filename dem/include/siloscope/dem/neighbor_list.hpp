@@ -27,10 +27,15 @@ struct PairList {
   std::vector<std::uint32_t> row_start;  // size N + 1
   std::vector<std::uint32_t> partner;
   std::vector<Vec3> shear;        // Delta s_t of i relative to j; zero when not in contact
-  std::vector<Vec3> force;        // force on i from the last evaluation (on j: minus it)
-  std::vector<Vec3> torque_on_partner;  // torque on j: -(a_j - h) n x F_t is minus this, h = delta/2
-  // 1 while the pair touched at the last evaluation; 0 means shear, force and torque_on_partner
-  // are all zero (so an open pair that stays open needs no store).
+  // What the last evaluation left for the gather, side by side so that j reads one cache line:
+  // the force on i (on j: minus it) and the torque on j, minus -(a_j - h) n x F_t, h = delta/2.
+  struct Output {
+    Vec3 force = Vec3::Zero();
+    Vec3 torque_on_partner = Vec3::Zero();
+  };
+  std::vector<Output> output;
+  // 1 while the pair touched at the last evaluation; 0 means its shear and output are all zero
+  // (so an open pair that stays open needs no store).
   std::vector<std::uint8_t> touching;
   // The same pairs seen from j: for each particle the indices of pairs where it is the partner.
   std::vector<std::uint32_t> incoming_start;

@@ -124,8 +124,8 @@ void Simulation::for_each_pair_contact(Visitor&& visit) const {
       const Vec3 d = x[i] - x[j];
       const double r = d.norm();
       const double overlap = a[i] + a[j] - r;
-      if (overlap <= 0.0 || pl.force[k].squaredNorm() == 0.0) continue;
-      visit(PairContactView{static_cast<std::uint32_t>(i), j, d / r, overlap, pl.force[k]});
+      if (overlap <= 0.0 || pl.output[k].force.squaredNorm() == 0.0) continue;
+      visit(PairContactView{static_cast<std::uint32_t>(i), j, d / r, overlap, pl.output[k].force});
     }
   }
 }
