@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Issue 3's measurement series on compare's default small silo (R = 3 d, landry preset), 3 seeds:
-#   1. mu_w series after wall motion (shared packing per seed, the paper's protocol)
+#   1. mu_w series after wall motion (shared packing per seed, the paper's protocol), with the
+#      time series of M_app and the Coulomb shares through the motion (scripts/motion_series.py)
 #   2. mu_w series before wall motion (each case poured with its own mu_w), and at the end of the
 #      wall motion (no relaxation: the Coulomb shares while the wall still slides)
 #   3. bead-size series at fixed R = 3 (R/d = 10 .. 3), similarity units, mu_w = 0.5, after motion,
@@ -24,6 +25,7 @@ if [[ $only == all || $only == mu ]]; then
   "$bin/compare" --mu 0.2..1.0 --seeds $seeds --results "$out/mu_after" --cache "$cache"
   log "mu_w series before wall motion"
   "$bin/compare" --mu 0.2..1.0 --seeds $seeds --before-motion --results "$out/mu_before" --cache "$cache"
+  /usr/bin/python3 "$here/scripts/motion_series.py" "$out/mu_after" | tee "$out/mu_after/motion_series.txt"
   log "mu_w series at the end of the wall motion (before the stop)"
   "$bin/compare" --mu 0.2..1.0 --seeds $seeds --dem-set motion.relax_time=0 --results "$out/mu_motion" \
     --cache "$cache"
