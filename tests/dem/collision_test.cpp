@@ -161,6 +161,49 @@ TEST(Collision, FrictionalCollisionConservesMomentumAndAngularMomentum) {
   EXPECT_LT(sim.kinetic_energy(), 0.99 * e0);  // the contact did dissipate
 }
 
+// The force loop skips open pairs whose slots it knows are zero; a contact that opens must still
+// lose its history, force and torque at once, and then play no part in the gather.
+TEST(Collision, OpeningContactsDeleteTheirHistory) {
+  const ContactParameters law{2e5, 2e5 * 2 / 7, 50.0, 0.0, 0.5};
+  SimulationSettings s = floor_only(law, 0.5, 0.0);
+  s.skin = 2.0;  // the pair stays in the list after it separates
+  Simulation sim(s);
+  sim.add_particle(Vec3(0, 0, 2.0), Vec3(0.3, 0.1, 0.5), 0.5, 1.0, Vec3(0, 2, 0));
+  sim.add_particle(Vec3(0.3, 0, 3.0), Vec3(-0.3, 0, -0.5), 0.5, 1.0);
+  // A third bead that hits the floor obliquely and leaves it.
+  sim.add_particle(Vec3(3, 0, 0.52), Vec3(0.4, 0, -0.5), 0.5, 1.0);
+  bool pair_touched = false, floor_touched = false;
+  for (int step = 0; step < 20000; ++step) {
+    sim.step();
+    const PairList& pl = sim.neighbors().pairs();
+    for (std::size_t k = 0; k < pl.pair_count(); ++k)
+      pair_touched = pair_touched || pl.shear[k].squaredNorm() > 0.0;
+    for (const Vec3& f : sim.wall_shear(WallKind::kFloor))
+      floor_touched = floor_touched || f.squaredNorm() > 0.0;
+  }
+  ASSERT_TRUE(pair_touched);
+  ASSERT_TRUE(floor_touched);
+  // All three are apart now (no gravity): nothing may remain of either contact.
+  const Particles& p = sim.particles();
+  ASSERT_GT((p.position[0] - p.position[1]).norm(), 1.0);
+  const PairList& pl = sim.neighbors().pairs();
+  ASSERT_GT(pl.pair_count(), 0u);
+  for (std::size_t k = 0; k < pl.pair_count(); ++k) {
+    EXPECT_EQ(pl.shear[k], Vec3::Zero());
+    EXPECT_EQ(pl.output[k].force, Vec3::Zero());
+    EXPECT_EQ(pl.output[k].torque_on_partner, Vec3::Zero());
+    EXPECT_EQ(pl.touching[k], 0);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_GT(p.position[i].z(), 0.5);
+    EXPECT_EQ(sim.wall_shear(WallKind::kFloor)[i], Vec3::Zero());
+    EXPECT_EQ(sim.wall_force_on_particles(WallKind::kFloor)[i], Vec3::Zero());
+    // Free flight: the forces the integrator uses are zero, so no stale contact acts.
+    EXPECT_EQ(p.force[i], Vec3::Zero());
+    EXPECT_EQ(p.torque[i], Vec3::Zero());
+  }
+}
+
 TEST(Collision, SlidingSphereRollsAfterTwoSeventhsAtFiveSevenths) {
   // A sphere launched sliding without spin: friction mu g decelerates it and spins it up until
   // v = omega a at t = 2 v0 / (7 mu g); it then rolls at 5/7 v0.
