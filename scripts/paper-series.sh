@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Issue 3's measurement series on compare's default small silo (R = 3 d, landry preset), 3 seeds:
+# Issue 3's measurement series on compare's default small silo (R = 3 d, landry preset), 5 seeds
+# (SEEDS=3 for a quicker pass):
 #   1. mu_w series after wall motion (shared packing per seed, the paper's protocol), with the
 #      time series of M_app and the Coulomb shares through the motion (scripts/motion_series.py)
 #   2. mu_w series before wall motion (each case poured with its own mu_w), and at the end of the
@@ -17,7 +18,7 @@ only=${3:-all}
 [[ ${2:-} == --only ]] || only=all
 mkdir -p "$out"
 cache=$out/cases
-seeds=3
+seeds=${SEEDS:-5}  # the paper uses 5 packings per case
 log() { printf '\n## %s (%s)\n' "$1" "$(date -u +%H:%M:%S)"; }
 
 if [[ $only == all || $only == mu ]]; then

@@ -124,7 +124,7 @@ bool Protocol::advance_to(std::int64_t end_step, const std::string& stage,
     sim_.step();
     const std::int64_t step = sim_.step_index();
     if (step % sample_every == 0) sample();
-    if (frame_every && step % frame_every == 0) frames_.push_back({step, sim_.time(), sim_.particles()});
+    if (frame_every && step % frame_every == 0) frames_.push_back(Frame::of(step, sim_.time(), sim_.particles()));
     if ((step - position_.stage_start_step) % check != 0) continue;
     if (progress) {
       std::ostringstream status;
@@ -221,7 +221,7 @@ void Protocol::run(const ProgressCallback& progress) {
     end_stage("duration");
   }
   if (frames_.empty() || frames_.back().step != sim_.step_index())
-    frames_.push_back({sim_.step_index(), sim_.time(), sim_.particles()});
+    frames_.push_back(Frame::of(sim_.step_index(), sim_.time(), sim_.particles()));
 }
 
 }  // namespace siloscope::dem

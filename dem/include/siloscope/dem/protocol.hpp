@@ -44,7 +44,19 @@ struct Sample {
 struct Frame {
   std::int64_t step = 0;
   double time = 0.0;
-  Particles particles;
+  Particles particles;  // without force and torque, which no output needs
+
+  // A copy of what the trajectory writes (positions, velocities, spins, radii, masses, ids).
+  static Frame of(std::int64_t step, double time, const Particles& p) {
+    Frame f{step, time, {}};
+    f.particles.position = p.position;
+    f.particles.velocity = p.velocity;
+    f.particles.angular_velocity = p.angular_velocity;
+    f.particles.radius = p.radius;
+    f.particles.mass = p.mass;
+    f.particles.id = p.id;
+    return f;
+  }
 };
 
 // Reports progress: stage name, fraction done (negative when unknown), a status text.
