@@ -79,7 +79,7 @@ void ensure_parent(File& f, const std::string& path) {
 }
 
 template <class T>
-void write_dataset(File& f, const std::string& name, const std::vector<T>& values,
+void write_dataset(File& f, const std::string& name, std::span<const T> values,
                    const std::vector<hsize_t>& shape, hid_t type, bool compress) {
   hsize_t total = 1;
   for (hsize_t s : shape) total *= s;
@@ -145,11 +145,11 @@ Handle string_type(std::size_t length) {
 
 }  // namespace
 
-void File::write(const std::string& dataset, const std::vector<double>& values,
+void File::write(const std::string& dataset, std::span<const double> values,
                  const std::vector<hsize_t>& shape, bool compress) {
   write_dataset(*this, dataset, values, shape, H5T_NATIVE_DOUBLE, compress);
 }
-void File::write(const std::string& dataset, const std::vector<std::int64_t>& values,
+void File::write(const std::string& dataset, std::span<const std::int64_t> values,
                  const std::vector<hsize_t>& shape, bool compress) {
   write_dataset(*this, dataset, values, shape, H5T_NATIVE_INT64, compress);
 }

@@ -104,13 +104,6 @@ void write_frames(h5::File& f, const std::vector<Frame>& frames) {
   f.attribute("/particles/grains/box", "boundary", std::vector<std::string>{"none", "none", "none"});
 }
 
-std::vector<double> flatten(const std::vector<Vec3>& v) {
-  std::vector<double> out;
-  out.reserve(3 * v.size());
-  for (const Vec3& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
-  return out;
-}
-
 std::vector<Vec3> unflatten(const std::vector<double>& v, const std::string& what) {
   if (v.size() % 3 != 0) throw h5::Error(what + " is not a list of 3-vectors");
   std::vector<Vec3> out(v.size() / 3);
@@ -119,7 +112,10 @@ std::vector<Vec3> unflatten(const std::vector<double>& v, const std::string& wha
 }
 
 void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>& v) {
-  f.write(name, flatten(v), {v.size(), 3}, true);
+  // A Vec3 is three contiguous doubles with no padding, so the array is written in place.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  f.write(name, std::span<const double>(v.empty() ? nullptr : v.front().data(), 3 * v.size()),
+          {v.size(), 3}, true);
 }
 
 // The full restart state, in the engine's internal order (bit-identical continuation).
@@ -151,22 +147,19 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   f.write(g + "/particles/mass", p.mass, {p.size()}, true);
   f.write(g + "/particles/id", p.id, {p.size()}, true);
   write_vectors(f, g + "/position_at_build", sim.position_at_build());
-  std::vector<std::int64_t> first, second;
-  std::vector<Vec3> shear;
   {
+    // One array at a time (the end of a run is its memory peak).
     const std::vector<NeighborList::SeedContact> history = sim.pair_history();
-    first.reserve(history.size());
-    second.reserve(history.size());
-    shear.reserve(history.size());
-    for (const auto& c : history) {
-      first.push_back(c.first);
-      second.push_back(c.second);
-      shear.push_back(c.shear);
-    }
+    std::vector<std::int64_t> index(history.size());
+    for (std::size_t c = 0; c < history.size(); ++c) index[c] = history[c].first;
+    f.write(g + "/pairs/first", index, {index.size()});
+    for (std::size_t c = 0; c < history.size(); ++c) index[c] = history[c].second;
+    f.write(g + "/pairs/second", index, {index.size()});
+    std::vector<double> shear(3 * history.size());
+    for (std::size_t c = 0; c < history.size(); ++c)
+      for (int k = 0; k < 3; ++k) shear[3 * c + k] = history[c].shear[k];
+    f.write(g + "/pairs/shear", shear, {history.size(), 3}, true);
   }
-  f.write(g + "/pairs/first", first, {first.size()});
-  f.write(g + "/pairs/second", second, {second.size()});
-  write_vectors(f, g + "/pairs/shear", shear);
   std::vector<double> wall_position, wall_velocity;
   for (std::size_t w = 0; w < kWallCount; ++w) {
     const std::string name(kWallNames[w]);

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,9 +45,10 @@ class File {
   void make_group(const std::string& group);  // creates missing parents too
   bool exists(const std::string& object) const;
 
-  void write(const std::string& dataset, const std::vector<double>& values,
+  // Spans, so that arrays of Eigen 3-vectors (three contiguous doubles each) go out uncopied.
+  void write(const std::string& dataset, std::span<const double> values,
              const std::vector<hsize_t>& shape, bool compress = false);
-  void write(const std::string& dataset, const std::vector<std::int64_t>& values,
+  void write(const std::string& dataset, std::span<const std::int64_t> values,
              const std::vector<hsize_t>& shape, bool compress = false);
   void write_string(const std::string& dataset, const std::string& text);
 
