@@ -18,12 +18,8 @@ import sys
 import h5py
 import numpy as np
 
-
-def mean_se(rows):
-    a = np.array(rows, dtype=float)
-    m = a.mean(axis=0)
-    se = a.std(axis=0, ddof=1) / np.sqrt(len(a)) if len(a) > 1 else np.zeros_like(m)
-    return m, se
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from seed_stats import mean_se  # noqa: E402
 
 
 def profile_curve(dem, path):

@@ -10,10 +10,14 @@ error over the seeds. Samples are matched by their order after the motion starts
 Usage: motion_series.py RESULTS_DIR [--mu 0.6]
 """
 import argparse
+import os
 import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from seed_stats import mean_se  # noqa: E402
 
 STAGES = {1: "settle", 2: "motion", 3: "relax"}
 
@@ -32,12 +36,6 @@ def run_series(path):
     start = moving[0] - 1  # the last sample before the wall moves
     keep = slice(start, None)
     return t[keep] - t[start], stage[keep], ratio[keep], wall[keep], pair[keep]
-
-
-def mean_se(a):
-    a = np.asarray(a, dtype=float)
-    se = a.std(axis=0, ddof=1) / np.sqrt(len(a)) if len(a) > 1 else np.zeros(a.shape[1:])
-    return a.mean(axis=0), se
 
 
 def main():

@@ -127,6 +127,13 @@ Handle open_object(const File& f, const std::string& object) {
                 "opening " + object + " in " + f.path());
 }
 
+// The attribute stays valid after its object's handle closes (HDF5 keeps the object open).
+Handle open_attribute(const File& f, const std::string& object, const std::string& name) {
+  Handle obj = open_object(f, object);
+  return Handle(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose,
+                "attribute " + object + "@" + name + " in " + f.path());
+}
+
 void write_attribute(const File& f, const std::string& object, const std::string& name, hid_t type,
                      const Handle& space, const void* data) {
   Handle obj = open_object(f, object);
@@ -211,9 +218,7 @@ std::string File::read_string(const std::string& dataset) const {
 }
 
 std::string File::read_string_attribute(const std::string& object, const std::string& name) const {
-  Handle obj = open_object(*this, object);
-  Handle attr(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose,
-              "attribute " + object + "@" + name + " in " + path_);
+  Handle attr = open_attribute(*this, object, name);
   Handle type(H5Aget_type(attr.get()), H5Tclose, "attribute type");
   std::string out(H5Tget_size(type.get()), '\0');
   check(H5Aread(attr.get(), type.get(), out.data()), "reading attribute " + name);
@@ -222,9 +227,7 @@ std::string File::read_string_attribute(const std::string& object, const std::st
 }
 
 double File::read_double_attribute(const std::string& object, const std::string& name) const {
-  Handle obj = open_object(*this, object);
-  Handle attr(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose,
-              "attribute " + object + "@" + name + " in " + path_);
+  Handle attr = open_attribute(*this, object, name);
   double v = 0;
   check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), "reading attribute " + name);
   return v;
@@ -237,9 +240,7 @@ bool File::has_attribute(const std::string& object, const std::string& name) con
 
 std::vector<std::int64_t> File::read_ints_attribute(const std::string& object,
                                                     const std::string& name) const {
-  Handle obj = open_object(*this, object);
-  Handle attr(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose,
-              "attribute " + object + "@" + name + " in " + path_);
+  Handle attr = open_attribute(*this, object, name);
   Handle space(H5Aget_space(attr.get()), H5Sclose, "attribute space");
   std::vector<std::int64_t> out(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
   if (!out.empty()) check(H5Aread(attr.get(), H5T_NATIVE_INT64, out.data()), "reading attribute " + name);
@@ -248,9 +249,7 @@ std::vector<std::int64_t> File::read_ints_attribute(const std::string& object,
 
 std::vector<std::string> File::read_strings_attribute(const std::string& object,
                                                       const std::string& name) const {
-  Handle obj = open_object(*this, object);
-  Handle attr(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose,
-              "attribute " + object + "@" + name + " in " + path_);
+  Handle attr = open_attribute(*this, object, name);
   Handle space(H5Aget_space(attr.get()), H5Sclose, "attribute space");
   Handle type(H5Aget_type(attr.get()), H5Tclose, "attribute type");
   const std::size_t n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get()));

@@ -155,10 +155,9 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
     f.write(g + "/pairs/first", index, {index.size()});
     for (std::size_t c = 0; c < history.size(); ++c) index[c] = history[c].second;
     f.write(g + "/pairs/second", index, {index.size()});
-    std::vector<double> shear(3 * history.size());
-    for (std::size_t c = 0; c < history.size(); ++c)
-      for (int k = 0; k < 3; ++k) shear[3 * c + k] = history[c].shear[k];
-    f.write(g + "/pairs/shear", shear, {history.size(), 3}, true);
+    std::vector<Vec3> shear(history.size());
+    for (std::size_t c = 0; c < history.size(); ++c) shear[c] = history[c].shear;
+    write_vectors(f, g + "/pairs/shear", shear);
   }
   std::vector<double> wall_position, wall_velocity;
   for (std::size_t w = 0; w < kWallCount; ++w) {

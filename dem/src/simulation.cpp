@@ -72,7 +72,7 @@ void Simulation::compute_forces() {
     // mispredicted every other pair. The row is first sifted without a branch into the pairs
     // that touch, which then go through the kernel in row order (same sums, same bits).
     constexpr std::uint32_t kChunk = 64;
-    std::uint32_t touching[kChunk];
+    std::uint32_t touching_pairs[kChunk];  // indices k of this chunk's touching pairs
     for (std::uint32_t chunk = pl.row_start[i]; chunk < pl.row_start[i + 1]; chunk += kChunk) {
       const std::uint32_t chunk_end = std::min(chunk + kChunk, pl.row_start[i + 1]);
       std::uint32_t count = 0;
@@ -80,7 +80,7 @@ void Simulation::compute_forces() {
         const std::uint32_t j = pl.partner[k];
         const double contact = a[i] + a[j];
         const bool touches = (x[i] - x[j]).squaredNorm() < contact * contact;
-        touching[count] = k;
+        touching_pairs[count] = k;
         count += touches;
         // Contact open: history deleted. A pair that was open at the last evaluation too holds
         // zeros already (PairList::touching), so this is rare and well predicted (one integer
@@ -93,7 +93,7 @@ void Simulation::compute_forces() {
         }
       }
       for (std::uint32_t q = 0; q < count; ++q) {
-        const std::uint32_t k = touching[q];
+        const std::uint32_t k = touching_pairs[q];
         const std::uint32_t j = pl.partner[k];
         const Vec3 d = x[i] - x[j];
         const double r = std::sqrt(d.squaredNorm());
