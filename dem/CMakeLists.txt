@@ -8,8 +8,34 @@ add_library(siloscope_dem
   src/hdf5_file.cpp
   src/run_file.cpp
   src/progress.cpp
-  src/analysis.cpp)
+  src/analysis.cpp
+  src/contact_batch.cpp)
 add_library(Siloscope::dem ALIAS siloscope_dem)
+
+# The lane kernel (contact_batch.hpp), compiled once per instruction set and chosen at run time.
+# -ffp-contract=off: no fused multiply-add, so that every variant rounds as the scalar law does
+# and a run's bits do not depend on the CPU.
+set(siloscope_kernel_isas baseline)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  list(APPEND siloscope_kernel_isas avx2 avx512)
+  target_compile_definitions(siloscope_dem PRIVATE SILOSCOPE_X86_KERNELS)
+endif()
+set(siloscope_kernel_flags_avx2 -march=x86-64-v3)
+set(siloscope_kernel_flags_avx512 -march=x86-64-v4)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_pd, GCC PR 105593).
+  list(APPEND siloscope_kernel_flags_avx512 -Wno-maybe-uninitialized)
+endif()
+foreach(isa IN LISTS siloscope_kernel_isas)
+  add_library(siloscope_kernel_${isa} OBJECT src/contact_kernel.cpp)
+  target_include_directories(siloscope_kernel_${isa} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(siloscope_kernel_${isa} PRIVATE Eigen3::Eigen)
+  target_compile_definitions(siloscope_kernel_${isa} PRIVATE
+                             SILOSCOPE_KERNEL_FUNCTION=evaluate_contacts_${isa})
+  target_compile_options(siloscope_kernel_${isa} PRIVATE -ffp-contract=off
+                         ${siloscope_kernel_flags_${isa}})
+  target_sources(siloscope_dem PRIVATE $<TARGET_OBJECTS:siloscope_kernel_${isa}>)
+endforeach()
 target_include_directories(siloscope_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(siloscope_dem SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(siloscope_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}

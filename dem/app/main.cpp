@@ -39,6 +39,8 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
               sc.contact.mu, sc.mu_cylinder, static_cast<unsigned long long>(sc.seed), team);
   std::printf("dem: dt = %g tau, linear-spring contact time %.3g tau (%.0f steps per contact)\n",
               sc.dt, sc.contact_time(), sc.contact_time() / sc.dt);
+  std::printf("dem: contact kernel %s (SILOSCOPE_KERNEL; every choice gives the same result)\n",
+              std::string(kernel_isa_name(protocol.simulation().kernel_isa())).c_str());
   std::fflush(stdout);
 
   const std::string checkpoint = checkpoint_path_for(out);

@@ -202,7 +202,8 @@ void NeighborList::build(const Particles& particles, double skin,
                            " contacts with history; the skin criterion was violated");
   }
 
-  // The incoming view, filled in pair order so it is the same for every thread count.
+  // The incoming view, filled in pair order so it is the same for every thread count; each
+  // particle's entries ascend (compute_forces relies on the first being the earliest row's).
   next.incoming_start.assign(n + 1, 0);
   for (std::uint32_t j : next.partner) ++next.incoming_start[j + 1];
   for (std::size_t i = 0; i < n; ++i) next.incoming_start[i + 1] += next.incoming_start[i];

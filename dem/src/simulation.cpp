@@ -3,13 +3,16 @@
 #include "siloscope/dem/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace siloscope::dem {
 
-Simulation::Simulation(SimulationSettings settings) : settings_(std::move(settings)) {
+Simulation::Simulation(SimulationSettings settings)
+    : settings_(std::move(settings)), kernel_isa_(default_kernel_isa()) {
   if (!(settings_.dt > 0.0)) throw std::invalid_argument("time.dt must be positive");
   if (!(settings_.skin > 0.0)) throw std::invalid_argument("neighbor.skin must be positive");
 }
@@ -24,6 +27,7 @@ std::int64_t Simulation::add_particle(const Vec3& position, const Vec3& velocity
   for (std::size_t w = 0; w < kWallCount; ++w) {
     wall_shear_[w].push_back(Vec3::Zero());
     wall_force_[w].push_back(Vec3::Zero());
+    wall_touching_[w].push_back(0);
   }
   position_at_build_.push_back(position);
   needs_rebuild_ = true;
@@ -40,6 +44,7 @@ void Simulation::rebuild_neighbors() {
     for (std::size_t w = 0; w < kWallCount; ++w) {
       permute(wall_shear_[w], order);
       permute(wall_force_[w], order);
+      permute(wall_touching_[w], order);
     }
     neighbors_.rebuild(particles_, settings_.skin, &order);
   } else {
@@ -63,66 +68,9 @@ void Simulation::compute_forces() {
 
   // Pass 1: every pair once, results stored with the pair for the partner j (no two threads write
   // one place); the row's own side (gravity, then the forces on i in row order) is summed here.
+  // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
+  // gathered into lanes, evaluated a SIMD vector at a time, and scattered back in row order.
   const Vec3 g = settings_.gravity;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = m[i] * g;
-    Vec3 t = Vec3::Zero();
-    // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
-    // mispredicted every other pair. The row is first sifted without a branch into the pairs
-    // that touch, which then go through the kernel in row order (same sums, same bits).
-    constexpr std::uint32_t kChunk = 64;
-    std::uint32_t touching_pairs[kChunk];  // indices k of this chunk's touching pairs
-    for (std::uint32_t chunk = pl.row_start[i]; chunk < pl.row_start[i + 1]; chunk += kChunk) {
-      const std::uint32_t chunk_end = std::min(chunk + kChunk, pl.row_start[i + 1]);
-      std::uint32_t count = 0;
-      for (std::uint32_t k = chunk; k < chunk_end; ++k) {
-        const std::uint32_t j = pl.partner[k];
-        const double contact = a[i] + a[j];
-        const bool touches = (x[i] - x[j]).squaredNorm() < contact * contact;
-        touching_pairs[count] = k;
-        count += touches;
-        // Contact open: history deleted. A pair that was open at the last evaluation too holds
-        // zeros already (PairList::touching), so this is rare and well predicted (one integer
-        // comparison: "touched then, not now").
-        if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
-          pl.shear[k].setZero();
-          pl.output[k].force.setZero();
-          pl.output[k].torque_on_partner.setZero();
-          pl.touching[k] = 0;
-        }
-      }
-      for (std::uint32_t q = 0; q < count; ++q) {
-        const std::uint32_t k = touching_pairs[q];
-        const std::uint32_t j = pl.partner[k];
-        const Vec3 d = x[i] - x[j];
-        const double r = std::sqrt(d.squaredNorm());
-        const double contact = a[i] + a[j];
-        ContactState c;
-        c.normal = d / r;
-        c.overlap = contact - r;
-        const double h = 0.5 * c.overlap;
-        c.relative_velocity = v[i] - v[j] - ((a[i] - h) * w[i] + (a[j] - h) * w[j]).cross(c.normal);
-        c.hertz_diameter = contact;  // the mean diameter; d for equal beads
-        c.effective_mass = m[i] * m[j] / (m[i] + m[j]);
-        const ContactForce cf = hertz_history_force(law, c, pl.shear[k], dt);
-        const Vec3 force = cf.normal_force + cf.tangential_force;
-        const Vec3 torque_axis = c.normal.cross(cf.tangential_force);
-        pl.shear[k] = cf.shear;
-        pl.output[k].force = force;
-        // Torques about each centre with the contact point mid-overlap (lever_arm): on i
-        // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
-        pl.output[k].torque_on_partner = (a[j] - h) * torque_axis;
-        pl.touching[k] = 1;
-        f += force;
-        t -= (a[i] - h) * torque_axis;
-      }
-    }
-    particles_.force[i] = f;
-    particles_.torque[i] = t;
-  }
-
-  // Pass 2: each particle adds its pairs as partner j (in a fixed order) and its wall contacts.
   std::array<ContactParameters, kWallCount> wall_law;
   std::array<std::size_t, kWallCount> enabled{};
   std::size_t enabled_count = 0;
@@ -131,26 +79,26 @@ void Simulation::compute_forces() {
     wall_law[k].mu = settings_.walls[k].mu;
     if (settings_.walls[k].enabled) enabled[enabled_count++] = k;
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = particles_.force[i];
-    Vec3 t = particles_.torque[i];
+  // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
+  // and its wall contacts.
+  const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
     for (std::uint32_t q = pl.incoming_start[i]; q < pl.incoming_start[i + 1]; ++q) {
-      const std::uint32_t k = pl.incoming_pair[q];
-      const PairList::Output& out = pl.output[k];
+      const PairList::Output& out = pl.output[pl.incoming_pair[q]];
       f -= out.force;
       t -= out.torque_on_partner;
     }
     for (std::size_t e = 0; e < enabled_count; ++e) {
       const std::size_t k = enabled[e];
       const Wall& wall = settings_.walls[k];
-      const auto [gap, normal] = wall.surface(x[i]);
+      const bool apart = wall.clearly_apart(x[i], a[i]);
+      const auto [gap, normal] = apart ? Wall::Surface{a[i], Vec3::UnitZ()} : wall.surface(x[i]);
       if (gap >= a[i]) {
-        // Contact open: history deleted (a load is cheaper than two stores for the many beads
-        // that were not touching this wall either).
-        if (wall_force_[k][i] != Vec3::Zero() || wall_shear_[k][i] != Vec3::Zero()) {
+        // Contact open: history deleted. Beads that were not touching this wall either hold
+        // zeros already (wall_touching_), so they cost a byte's load and no store.
+        if (wall_touching_[k][i]) {
           wall_shear_[k][i].setZero();
           wall_force_[k][i].setZero();
+          wall_touching_[k][i] = 0;
         }
         continue;
       }
@@ -165,11 +113,93 @@ void Simulation::compute_forces() {
       const ContactForce fw = hertz_history_force(wall_law[k], c, wall_shear_[k][i], dt);
       wall_shear_[k][i] = fw.shear;
       wall_force_[k][i] = fw.normal_force + fw.tangential_force;
+      wall_touching_[k][i] = 1;
       f += wall_force_[k][i];
       t += (-arm * normal).cross(fw.tangential_force);
     }
     particles_.force[i] = f;
     particles_.torque[i] = t;
+  };
+  // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
+  // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
+  // row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
+  constexpr std::size_t kRows = 16;
+  const std::size_t blocks = (n + kRows - 1) / kRows;
+#pragma omp parallel
+  {
+    ContactBatch batch(kernel_isa_);
+    std::vector<std::uint32_t> touching_pairs;  // pair index k of each contact in the batch
+    std::array<std::uint32_t, kRows + 1> row_first{};  // contacts of row first + r: [r, r + 1)
+    // Pass 2 runs right after a block's pass 1, while the block's pairs are still in cache, for
+    // every particle whose incoming pairs all belong to this thread's rows (so are done: they
+    // precede it). The others, near the start of the thread's rows, wait for the barrier. The
+    // order of every sum is the same either way.
+    std::uint32_t own_first_pair = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> deferred;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t first = b * kRows;
+      const std::size_t last = std::min(n, first + kRows);
+      // schedule(static): each thread's blocks are one contiguous range, starting here.
+      own_first_pair = std::min(own_first_pair, pl.row_start[first]);
+      const std::size_t block_pairs = pl.row_start[last] - pl.row_start[first];
+      if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
+      // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
+      // mispredicted every other pair, so the sift has none.
+      std::uint32_t count = 0;
+      for (std::size_t i = first; i < last; ++i) {
+        row_first[i - first] = count;
+        for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+          const std::uint32_t j = pl.partner[k];
+          const double contact = a[i] + a[j];
+          const bool touches = (x[i] - x[j]).squaredNorm() < contact * contact;
+          touching_pairs[count] = k;
+          count += touches;
+          // Contact open: history deleted. A pair that was open at the last evaluation too holds
+          // zeros already (PairList::touching), so this is rare and well predicted (one integer
+          // comparison: "touched then, not now").
+          if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
+            pl.shear[k].setZero();
+            pl.output[k].force.setZero();
+            pl.output[k].torque_on_partner.setZero();
+            pl.touching[k] = 0;
+          }
+        }
+      }
+      row_first[last - first] = count;
+      batch.reset(count);
+      for (std::size_t i = first; i < last; ++i)
+        for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
+          const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
+          batch.add(x[i] - x[j], v[i] - v[j], w[i], w[j], pl.shear[k], a[i], a[j], m[i], m[j]);
+        }
+      batch.evaluate(law, dt);
+      for (std::size_t i = first; i < last; ++i) {
+        Vec3 f = m[i] * g;
+        Vec3 t = Vec3::Zero();
+        for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
+          const std::uint32_t k = touching_pairs[q];
+          const Vec3 force = batch.get(kForce, q);
+          pl.shear[k] = batch.get(kShear, q);
+          pl.output[k].force = force;
+          pl.output[k].torque_on_partner = batch.get(kTorqueOnPartner, q);
+          pl.touching[k] = 1;
+          f += force;
+          t -= batch.get(kTorqueArmRow, q);
+        }
+        // Incoming pairs are listed in pair order, so the first is the earliest row's.
+        const std::uint32_t q0 = pl.incoming_start[i];
+        if (q0 == pl.incoming_start[i + 1] || pl.incoming_pair[q0] >= own_first_pair) {
+          finish(i, f, t);
+        } else {
+          particles_.force[i] = f;
+          particles_.torque[i] = t;
+          deferred.push_back(static_cast<std::uint32_t>(i));
+        }
+      }
+    }
+    // (implicit barrier: every row's pass 1 is done)
+    for (const std::uint32_t i : deferred) finish(i, particles_.force[i], particles_.torque[i]);
   }
   forces_valid_ = true;
 }
@@ -268,6 +298,11 @@ void Simulation::restore(const SimulationState& st) {
   particles_ = st.particles;
   wall_shear_ = st.wall_shear;
   wall_force_ = st.wall_force;
+  for (std::size_t w = 0; w < kWallCount; ++w) {
+    wall_touching_[w].resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      wall_touching_[w][i] = wall_force_[w][i] != Vec3::Zero() || wall_shear_[w][i] != Vec3::Zero();
+  }
   if (st.complete) {
     for (std::size_t w = 0; w < kWallCount; ++w) {
       settings_.walls[w].position = st.wall_position[w];

@@ -1,5 +1,6 @@
 add_executable(dem_tests
   contact_law_test.cpp
+  contact_batch_test.cpp
   collision_test.cpp
   engine_test.cpp
   scenario_test.cpp

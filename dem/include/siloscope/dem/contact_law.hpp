@@ -14,8 +14,10 @@ using Vec3 = Eigen::Vector3d;
 // line (a call, and an 80-byte result through memory, per contact: measured, bench/README.md).
 #if defined(__GNUC__)
 #define SILOSCOPE_HOT_INLINE [[gnu::always_inline]] inline
+#define SILOSCOPE_HOT_LAMBDA __attribute__((always_inline))
 #else
 #define SILOSCOPE_HOT_INLINE inline
+#define SILOSCOPE_HOT_LAMBDA
 #endif
 
 // Material constants of one kind of contact (particle-particle, or particle-wall with that wall's
@@ -50,53 +52,155 @@ struct ContactForce {
   bool sliding = false;   // Coulomb cap was active
 };
 
-// Rotates the stored shear displacement into the plane normal to `normal`, keeping its length
-// (the contact frame turns with the pair; physics.md "kept in the current tangent plane").
-SILOSCOPE_HOT_INLINE Vec3 rotate_into_tangent_plane(const Vec3& shear, const Vec3& normal) {
-  const double length_sq = shear.squaredNorm();
-  if (length_sq == 0.0) return shear;
-  Vec3 projected = shear - shear.dot(normal) * normal;
-  const double projected_sq = projected.squaredNorm();
-  if (projected_sq == 0.0) return Vec3::Zero();
-  return projected * std::sqrt(length_sq / projected_sq);
+// The law is written once, for a number type `Real` that is either `double` (one contact) or a
+// SIMD vector of doubles such as std::experimental::native_simd<double> (one contact per lane, the
+// force loop's batches). Every operation is element-wise, so a lane gets the same bits as the
+// scalar evaluation of its contact. Triple<Real> holds the x, y, z components of one 3-vector per
+// lane (structure of arrays: Eigen's fixed 3-vectors have no lane layout).
+template <class Real>
+struct Triple {
+  Real x, y, z;
+};
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> operator+(const Triple<Real>& a, const Triple<Real>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> operator-(const Triple<Real>& a, const Triple<Real>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> operator-(const Triple<Real>& a) {
+  return {-a.x, -a.y, -a.z};
+}
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> operator*(const Real& s, const Triple<Real>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> operator/(const Triple<Real>& a, const Real& s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
+// Same association as Eigen's dot, squaredNorm and cross on Vector3d: (x + y) + z.
+template <class Real>
+SILOSCOPE_HOT_INLINE Real dot(const Triple<Real>& a, const Triple<Real>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> cross(const Triple<Real>& a, const Triple<Real>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline Triple<double> triple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 vec3(const Triple<double>& t) { return {t.x, t.y, t.z}; }
+
+// Lane selection: `choose(m, a, b)` is a where m holds, else b; `any_lane(m)` whether m holds
+// anywhere. For SIMD masks these go through the mask type's own where/any_of (found by ADL).
+inline double choose(bool m, double a, double b) { return m ? a : b; }
+template <class Mask, class Real>
+SILOSCOPE_HOT_INLINE Real choose(const Mask& m, const Real& a, Real b) {
+  where(m, b) = a;
+  return b;
+}
+inline bool any_lane(bool m) { return m; }
+template <class Mask>
+SILOSCOPE_HOT_INLINE bool any_lane(const Mask& m) {
+  return any_of(m);
 }
 
-// Paper eqs. 4-5 with the Coulomb cap. `shear` is the history from the previous step; the result
-// carries the history to store. dt is the step over which v_t accumulates into the history.
-SILOSCOPE_HOT_INLINE ContactForce hertz_history_force(const ContactParameters& p, const ContactState& c,
-                                        const Vec3& shear, double dt) {
-  const Vec3& n = c.normal;
-  const double vn = c.relative_velocity.dot(n);
-  const Vec3 v_t = c.relative_velocity - vn * n;
-  const double hertz = std::sqrt(c.overlap / c.hertz_diameter);  // f(delta/d) = sqrt(delta/d)
+// One contact per lane: what the law needs at this instant (see ContactState) ...
+template <class Real>
+struct ContactLanes {
+  Real overlap;
+  Triple<Real> normal;
+  Triple<Real> relative_velocity;
+  Real hertz_diameter;
+  Real effective_mass;
+};
+// ... and what it returns (see ContactForce).
+template <class Real>
+struct ContactForceLanes {
+  Triple<Real> normal_force;
+  Triple<Real> tangential_force;
+  Triple<Real> shear;
+  decltype(Real{} > Real{}) sliding;
+};
 
-  ContactForce out;
-  out.shear = rotate_into_tangent_plane(shear, n) + v_t * dt;
+// Rotates the stored shear displacement into the plane normal to `normal`, keeping its length
+// (the contact frame turns with the pair; physics.md "kept in the current tangent plane"). A shear
+// with no component in the plane (or none at all) becomes zero.
+template <class Real>
+SILOSCOPE_HOT_INLINE Triple<Real> rotate_into_tangent_plane(const Triple<Real>& shear,
+                                                            const Triple<Real>& normal) {
+  using std::sqrt;
+  const Real length_sq = dot(shear, shear);
+  const Triple<Real> projected = shear - dot(shear, normal) * normal;
+  const Real projected_sq = dot(projected, projected);
+  const auto in_plane = projected_sq > Real(0.0);
+  const Real scale = choose(in_plane, Real(sqrt(length_sq / choose(in_plane, projected_sq, Real(1.0)))),
+                            Real(0.0));
+  return scale * projected;
+}
+
+// Paper eqs. 4-5 with the Coulomb cap, for one contact per lane. `shear` is the history from the
+// previous step; the result carries the history to store. dt is the step over which v_t
+// accumulates into the history.
+template <class Real>
+SILOSCOPE_HOT_INLINE ContactForceLanes<Real> hertz_history_force(const ContactParameters& p,
+                                                                 const ContactLanes<Real>& c,
+                                                                 const Triple<Real>& shear,
+                                                                 double dt) {
+  using std::abs;
+  using std::sqrt;
+  const Triple<Real>& n = c.normal;
+  const Real vn = dot(c.relative_velocity, n);
+  const Triple<Real> v_t = c.relative_velocity - vn * n;
+  const Real hertz = sqrt(c.overlap / c.hertz_diameter);  // f(delta/d) = sqrt(delta/d)
+
+  ContactForceLanes<Real> out;
+  out.shear = rotate_into_tangent_plane(shear, n) + Real(dt) * v_t;
   // eq. 4: F_n = sqrt(delta/d) (k_n delta n - m_eff gamma_n v_n), all along n
-  const double fn = hertz * (p.k_n * c.overlap - c.effective_mass * p.gamma_n * vn);
+  const Real fn = hertz * (Real(p.k_n) * c.overlap - c.effective_mass * Real(p.gamma_n) * vn);
   out.normal_force = fn * n;
   // eq. 5: F_t = sqrt(delta/d) (-k_t Delta s_t - m_eff gamma_t v_t)
-  out.tangential_force = -hertz * (p.k_t * out.shear + c.effective_mass * p.gamma_t * v_t);
+  const Triple<Real> dashpot = (c.effective_mass * Real(p.gamma_t)) * v_t;
+  out.tangential_force = -hertz * (Real(p.k_t) * out.shear + dashpot);
 
-  const double ft_sq = out.tangential_force.squaredNorm();
-  const double cap = p.mu * std::abs(fn);
-  if (ft_sq > cap * cap) {
+  const Real ft_sq = dot(out.tangential_force, out.tangential_force);
+  const Real cap = Real(p.mu) * abs(fn);
+  out.sliding = ft_sq > cap * cap;
+  if (any_lane(out.sliding)) {
     // Coulomb: scale F_t onto the cone and reset the history so that spring and dashpot together
     // give the capped force (Luding 2008; LAMMPS gran/*/history). physics.md asks for the spring
     // alone to give it; with gamma_t > 0 that resets |Delta s_t| upwards whenever the dashpot
     // dominates, creating elastic energy from nothing (the frictional-collision test gains 14% of
     // the kinetic energy that way). The derivation wins: see README, "Contact law".
-    out.tangential_force *= cap / std::sqrt(ft_sq);
-    const double spring = hertz * p.k_t;
-    if (spring > 0.0) {
-      const Vec3 dashpot = -hertz * c.effective_mass * p.gamma_t * v_t;
-      out.shear = -(out.tangential_force - dashpot) / spring;
-    } else {
-      out.shear.setZero();
-    }
-    out.sliding = true;
+    const Real scale = cap / sqrt(choose(out.sliding, ft_sq, Real(1.0)));
+    const Triple<Real> capped = scale * out.tangential_force;
+    const Real spring = hertz * Real(p.k_t);
+    const auto elastic = spring > Real(0.0);
+    const Triple<Real> reset = (capped - -hertz * dashpot) / choose(elastic, spring, Real(1.0));
+    const Real keep = choose(elastic, Real(1.0), Real(0.0));
+    out.tangential_force = {choose(out.sliding, capped.x, out.tangential_force.x),
+                            choose(out.sliding, capped.y, out.tangential_force.y),
+                            choose(out.sliding, capped.z, out.tangential_force.z)};
+    out.shear = {choose(out.sliding, -(keep * reset.x), out.shear.x),
+                 choose(out.sliding, -(keep * reset.y), out.shear.y),
+                 choose(out.sliding, -(keep * reset.z), out.shear.z)};
   }
   return out;
+}
+
+// The same for one contact given with Eigen vectors (walls, tests, tools).
+SILOSCOPE_HOT_INLINE Vec3 rotate_into_tangent_plane(const Vec3& shear, const Vec3& normal) {
+  return vec3(rotate_into_tangent_plane(triple(shear), triple(normal)));
+}
+SILOSCOPE_HOT_INLINE ContactForce hertz_history_force(const ContactParameters& p,
+                                                      const ContactState& c, const Vec3& shear,
+                                                      double dt) {
+  const ContactLanes<double> lanes{c.overlap, triple(c.normal), triple(c.relative_velocity),
+                                   c.hertz_diameter, c.effective_mass};
+  const ContactForceLanes<double> f = hertz_history_force(p, lanes, triple(shear), dt);
+  return {vec3(f.normal_force), vec3(f.tangential_force), vec3(f.shear), f.sliding};
 }
 
 // Elastic energy stored in the normal Hertzian spring: integral of sqrt(x/d) k_n x dx from 0 to

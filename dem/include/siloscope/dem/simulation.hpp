@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "siloscope/dem/contact_law.hpp"
+#include "siloscope/dem/contact_batch.hpp"
 #include "siloscope/dem/neighbor_list.hpp"
 #include "siloscope/dem/particles.hpp"
 #include "siloscope/dem/walls.hpp"
@@ -64,6 +65,8 @@ class Simulation {
   void run(std::int64_t steps);
 
   const SimulationSettings& settings() const { return settings_; }
+  // The instruction set of the pair kernel (default_kernel_isa(): fixed at construction).
+  KernelIsa kernel_isa() const { return kernel_isa_; }
   // Wall motion is changed between steps by the protocols (drag, stop).
   Wall& wall(WallKind kind) { return settings_.walls[static_cast<std::size_t>(kind)]; }
   const Wall& wall(WallKind kind) const { return settings_.walls[static_cast<std::size_t>(kind)]; }
@@ -101,11 +104,15 @@ class Simulation {
   void check_finite() const;
 
   SimulationSettings settings_;
+  KernelIsa kernel_isa_;  // of the pair kernel; every choice gives the same bits
   Particles particles_;
   NeighborList neighbors_;
   std::vector<Vec3> position_at_build_;
   std::array<std::vector<Vec3>, kWallCount> wall_shear_;
   std::array<std::vector<Vec3>, kWallCount> wall_force_;
+  // 1 while the bead touched that wall at the last evaluation; 0 means its shear and force there
+  // are zero (so a bead that stays off the wall needs no store).
+  std::array<std::vector<std::uint8_t>, kWallCount> wall_touching_;
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;

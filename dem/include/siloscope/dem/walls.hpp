@@ -30,6 +30,14 @@ struct Wall {
     double gap;
     Vec3 normal;
   };
+  // True when a sphere of `radius` at x surely does not touch (surface(x).gap >= radius), found
+  // without the cylinder's square root; false means "compute surface(x)". The cylinder's margin
+  // of 1e-12 keeps the answer exact despite rounding in the squares.
+  bool clearly_apart(const Vec3& x, double radius) const {
+    if (kind != WallKind::kCylinder) return surface(x).gap >= radius;
+    const double inner = position - radius;
+    return inner > 0.0 && x.x() * x.x() + x.y() * x.y() < inner * inner * (1.0 - 1e-12);
+  }
   Surface surface(const Vec3& x) const {
     switch (kind) {
       case WallKind::kFloor:

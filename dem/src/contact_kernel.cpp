@@ -1,0 +1,60 @@
+// The lane kernel of contact_batch.hpp. CMake compiles this file once per instruction set, with
+// SILOSCOPE_KERNEL_FUNCTION naming the entry point and -ffp-contract=off, so that every build
+// rounds as the scalar law does. Everything here is inlined into the entry point (flatten): no
+// out-of-line helper compiled for a wider instruction set can be shared with the others.
+#include <experimental/simd>
+
+#include "siloscope/dem/contact_batch.hpp"
+
+#ifndef SILOSCOPE_KERNEL_FUNCTION
+#error "SILOSCOPE_KERNEL_FUNCTION must name the entry point"
+#endif
+
+namespace siloscope::dem::detail {
+
+namespace {
+namespace stdx = std::experimental;
+using Lane = stdx::native_simd<double>;
+static_assert(ContactBatch::kMaxWidth % Lane::size() == 0);
+}  // namespace
+
+[[gnu::flatten]] void SILOSCOPE_KERNEL_FUNCTION(const ContactParameters& law, double dt,
+                                                double* values, std::size_t stride,
+                                                std::size_t count) {
+  const auto load = [&](std::size_t f, std::size_t q) {
+    return Lane(values + f * stride + q, stdx::element_aligned);
+  };
+  const auto load3 = [&](std::size_t f, std::size_t q) {
+    return Triple<Lane>{load(f, q), load(f + 1, q), load(f + 2, q)};
+  };
+  const auto store3 = [&](std::size_t f, std::size_t q, const Triple<Lane>& value) {
+    value.x.copy_to(values + f * stride + q, stdx::element_aligned);
+    value.y.copy_to(values + (f + 1) * stride + q, stdx::element_aligned);
+    value.z.copy_to(values + (f + 2) * stride + q, stdx::element_aligned);
+  };
+  for (std::size_t q = 0; q < count; q += Lane::size()) {
+    const Triple<Lane> d = load3(kSeparation, q);
+    const Lane r = sqrt(dot(d, d));
+    const Lane a_i = load(kRadiusRow, q), a_j = load(kRadiusPartner, q);
+    const Lane m_i = load(kMassRow, q), m_j = load(kMassPartner, q);
+    const Lane contact = a_i + a_j;
+    ContactLanes<Lane> c;
+    c.normal = d / r;
+    c.overlap = contact - r;
+    const Lane h = Lane(0.5) * c.overlap;
+    const Triple<Lane> arm_spin = (a_i - h) * load3(kSpinRow, q) + (a_j - h) * load3(kSpinPartner, q);
+    c.relative_velocity = load3(kVelocity, q) - cross(arm_spin, c.normal);
+    c.hertz_diameter = contact;  // the mean diameter; d for equal beads
+    c.effective_mass = m_i * m_j / (m_i + m_j);
+    const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(kShear, q), dt);
+    // Torques about each centre with the contact point mid-overlap (lever_arm): on i
+    // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
+    const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
+    store3(kShear, q, cf.shear);
+    store3(kForce, q, cf.normal_force + cf.tangential_force);
+    store3(kTorqueOnPartner, q, (a_j - h) * torque_axis);
+    store3(kTorqueArmRow, q, (a_i - h) * torque_axis);
+  }
+}
+
+}  // namespace siloscope::dem::detail

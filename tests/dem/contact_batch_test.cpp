@@ -1,0 +1,118 @@
+// The force loop's lane kernel against the scalar contact law, bit for bit, for every instruction
+// set this machine runs (contact_batch.hpp).
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include "siloscope/dem/contact_batch.hpp"
+
+using namespace siloscope::dem;
+
+namespace {
+
+struct Contact {
+  Vec3 separation, velocity, spin_row, spin_partner, shear;
+  double radius_row, radius_partner, mass_row, mass_partner;
+};
+
+// Touching pairs of unequal beads with random motion and history; a third start with no
+// history, a third with one large enough to slide.
+std::vector<Contact> random_contacts(int count) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), radius(0.4, 0.6), mass(0.5, 2.0),
+      closeness(0.97, 0.9999);
+  std::vector<Contact> contacts;
+  for (int q = 0; q < count; ++q) {
+    Contact c;
+    c.radius_row = radius(rng);
+    c.radius_partner = radius(rng);
+    c.mass_row = mass(rng);
+    c.mass_partner = mass(rng);
+    const Vec3 direction = Vec3(u(rng), u(rng), u(rng)).normalized();
+    c.separation = closeness(rng) * (c.radius_row + c.radius_partner) * direction;
+    c.velocity = 0.3 * Vec3(u(rng), u(rng), u(rng));
+    c.spin_row = Vec3(u(rng), u(rng), u(rng));
+    c.spin_partner = Vec3(u(rng), u(rng), u(rng));
+    const double history = q % 3 == 0 ? 0.0 : q % 3 == 1 ? 1e-5 : 0.1;
+    c.shear = history * Vec3(u(rng), u(rng), u(rng));
+    contacts.push_back(c);
+  }
+  return contacts;
+}
+
+// The force loop's contact geometry, written out with Eigen, then the scalar law.
+struct Expected {
+  Vec3 force, shear, torque_on_partner, torque_arm_row;
+  bool sliding;
+};
+Expected scalar_law(const ContactParameters& law, const Contact& p, double dt) {
+  const double r = std::sqrt(p.separation.squaredNorm());
+  ContactState c;
+  c.normal = p.separation / r;
+  c.overlap = p.radius_row + p.radius_partner - r;
+  const double h = 0.5 * c.overlap;
+  c.relative_velocity =
+      p.velocity - ((p.radius_row - h) * p.spin_row + (p.radius_partner - h) * p.spin_partner).cross(c.normal);
+  c.hertz_diameter = p.radius_row + p.radius_partner;
+  c.effective_mass = p.mass_row * p.mass_partner / (p.mass_row + p.mass_partner);
+  const ContactForce f = hertz_history_force(law, c, p.shear, dt);
+  const Vec3 axis = c.normal.cross(f.tangential_force);
+  return {f.normal_force + f.tangential_force, f.shear, (p.radius_partner - h) * axis,
+          (p.radius_row - h) * axis, f.sliding};
+}
+
+}  // namespace
+
+TEST(ContactBatch, EveryInstructionSetGivesTheScalarLawsBits) {
+  // gamma_t > 0, so that the dashpot enters the force and the reset of a sliding contact.
+  const ContactParameters law{2e5, 2e5 * 2 / 7, 50, 30, 0.4};
+  const double dt = 1e-4;
+  const std::vector<Contact> contacts = random_contacts(61);  // not a whole number of vectors
+  int sliding = 0;
+  for (const Contact& c : contacts) sliding += scalar_law(law, c, dt).sliding;
+  ASSERT_GT(sliding, 5);  // both branches of the Coulomb cap are exercised
+  ASSERT_LT(sliding, 55);
+
+  int tested = 0;
+  for (KernelIsa isa : {KernelIsa::kBaseline, KernelIsa::kAvx2, KernelIsa::kAvx512}) {
+    if (!kernel_isa_available(isa)) continue;
+    ++tested;
+    SCOPED_TRACE(std::string(kernel_isa_name(isa)));
+    ContactBatch batch(isa);
+    batch.reset(contacts.size());
+    for (const Contact& c : contacts)
+      batch.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.shear, c.radius_row,
+                c.radius_partner, c.mass_row, c.mass_partner);
+    batch.evaluate(law, dt);
+    for (std::size_t q = 0; q < contacts.size(); ++q) {
+      const Expected e = scalar_law(law, contacts[q], dt);
+      // Exact equality: lanes round as the scalar code does.
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(batch.get(kForce, q)[axis], e.force[axis]) << "contact " << q;
+        EXPECT_EQ(batch.get(kShear, q)[axis], e.shear[axis]) << "contact " << q;
+        EXPECT_EQ(batch.get(kTorqueOnPartner, q)[axis], e.torque_on_partner[axis]) << "contact " << q;
+        EXPECT_EQ(batch.get(kTorqueArmRow, q)[axis], e.torque_arm_row[axis]) << "contact " << q;
+      }
+    }
+  }
+  EXPECT_GE(tested, 1);
+}
+
+TEST(ContactBatch, KernelNamesAreCheckedAgainstTheMachine) {
+  EXPECT_EQ(kernel_isa_from_name("baseline"), KernelIsa::kBaseline);
+  try {
+    kernel_isa_from_name("avx3");
+    FAIL() << "an unknown kernel name was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("choose baseline, avx2 or avx512"), std::string::npos);
+  }
+  for (KernelIsa isa : {KernelIsa::kAvx2, KernelIsa::kAvx512}) {
+    const std::string name(kernel_isa_name(isa));
+    if (kernel_isa_available(isa)) {
+      EXPECT_EQ(kernel_isa_from_name(name), isa);
+    } else {
+      EXPECT_THROW(kernel_isa_from_name(name), std::runtime_error);
+    }
+  }
+}
