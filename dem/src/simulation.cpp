@@ -146,13 +146,16 @@ void Simulation::compute_forces() {
       if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
       // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
       // mispredicted every other pair, so the sift has none.
+      // (Row values go into locals: the stores below could otherwise alias them.)
       std::uint32_t count = 0;
       for (std::size_t i = first; i < last; ++i) {
         row_first[i - first] = count;
+        const Vec3 x_i = x[i];
+        const double a_i = a[i];
         for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
           const std::uint32_t j = pl.partner[k];
-          const double contact = a[i] + a[j];
-          const bool touches = (x[i] - x[j]).squaredNorm() < contact * contact;
+          const double contact = a_i + a[j];
+          const bool touches = (x_i - x[j]).squaredNorm() < contact * contact;
           touching_pairs[count] = k;
           count += touches;
           // Contact open: history deleted. A pair that was open at the last evaluation too holds
@@ -168,24 +171,28 @@ void Simulation::compute_forces() {
       }
       row_first[last - first] = count;
       batch.reset(count);
-      for (std::size_t i = first; i < last; ++i)
+      for (std::size_t i = first; i < last; ++i) {
+        const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
+        const double a_i = a[i], m_i = m[i];
         for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
           const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
-          batch.add(x[i] - x[j], v[i] - v[j], w[i], w[j], pl.shear[k], a[i], a[j], m[i], m[j]);
+          batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k], a_i, a[j], m_i, m[j]);
         }
+      }
       batch.evaluate(law, dt);
+      const ContactBatch::Columns out = batch.columns();
       for (std::size_t i = first; i < last; ++i) {
         Vec3 f = m[i] * g;
         Vec3 t = Vec3::Zero();
         for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
           const std::uint32_t k = touching_pairs[q];
-          const Vec3 force = batch.get(kForce, q);
-          pl.shear[k] = batch.get(kShear, q);
+          const Vec3 force = out.get(kForce, q);
+          pl.shear[k] = out.get(kShear, q);
           pl.output[k].force = force;
-          pl.output[k].torque_on_partner = batch.get(kTorqueOnPartner, q);
+          pl.output[k].torque_on_partner = out.get(kTorqueOnPartner, q);
           pl.touching[k] = 1;
           f += force;
-          t -= batch.get(kTorqueArmRow, q);
+          t -= out.get(kTorqueArmRow, q);
         }
         // Incoming pairs are listed in pair order, so the first is the earliest row's.
         const std::uint32_t q0 = pl.incoming_start[i];

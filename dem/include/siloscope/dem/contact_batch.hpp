@@ -88,10 +88,18 @@ class ContactBatch {
     evaluate_contacts(isa_, law, dt, values_.data(), stride_, count_);
   }
 
-  Vec3 get(std::size_t field, std::size_t q) const {
-    const double* v = values_.data() + field * stride_ + q;
-    return {v[0], v[stride_], v[2 * stride_]};
-  }
+  // Read access to the results, by value (a copy of the pointer and stride, so that stores
+  // elsewhere cannot make the compiler reload them).
+  struct Columns {
+    const double* values;
+    std::size_t stride;
+    Vec3 get(std::size_t field, std::size_t q) const {
+      const double* v = values + field * stride + q;
+      return {v[0], v[stride], v[2 * stride]};
+    }
+  };
+  Columns columns() const { return {values_.data(), stride_}; }
+  Vec3 get(std::size_t field, std::size_t q) const { return columns().get(field, q); }
 
  private:
   void set(std::size_t field, std::size_t q, const Vec3& value) {
