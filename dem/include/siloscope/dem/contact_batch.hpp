@@ -39,8 +39,9 @@ enum ContactField : std::size_t {
   kContactFieldCount = 28
 };
 
-// Evaluates contacts [0, count) of `values` (field f of contact q at values[f * stride + q]);
-// stride is a multiple of the widest lane count and the spare lanes up to it hold finite inputs.
+// Evaluates contacts [0, count) of `values` (field f of contact q at values[f * stride + q]).
+// stride leaves room for a whole last vector: its spare lanes hold whatever earlier contacts left
+// (the storage is initialised once), and their results, possibly NaN, are never read.
 void evaluate_contacts(KernelIsa isa, const ContactParameters& law, double dt, double* values,
                        std::size_t stride, std::size_t count);
 
@@ -78,14 +79,7 @@ class ContactBatch {
   }
 
   void evaluate(const ContactParameters& law, double dt) {
-    if (count_ == 0) return;
-    // The spare lanes of the last vector repeat the last contact, so that they hold finite
-    // numbers; their results are never read.
-    const std::size_t padded = (count_ + kMaxWidth - 1) / kMaxWidth * kMaxWidth;
-    for (std::size_t f = 0; f < kForce; ++f)
-      for (std::size_t q = count_; q < padded; ++q)
-        values_[f * stride_ + q] = values_[f * stride_ + count_ - 1];
-    evaluate_contacts(isa_, law, dt, values_.data(), stride_, count_);
+    if (count_ > 0) evaluate_contacts(isa_, law, dt, values_.data(), stride_, count_);
   }
 
   // Read access to the results, by value (a copy of the pointer and stride, so that stores
