@@ -22,6 +22,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(GSL REQUIRED)
 set(HDF5_PREFER_PARALLEL OFF)
+# Debian's shared libhdf5 loads ~30 libraries for its read-only S3 driver (curl, TLS, Kerberos,
+# LDAP: 5.4 MB of resident memory, 280 bytes per particle at N = 20000) that Siloscope never
+# uses. Linked statically (libhdf5-dev ships libhdf5.a), only the parts used come in.
+option(SILOSCOPE_STATIC_HDF5 "Link HDF5 statically (fewer libraries loaded, less memory)" ON)
+set(HDF5_USE_STATIC_LIBRARIES ${SILOSCOPE_STATIC_HDF5})
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)

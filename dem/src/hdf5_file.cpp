@@ -90,9 +90,10 @@ void write_dataset(File& f, const std::string& name, std::span<const T> values,
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list for " + name);
   if (compress && total > 0) {
     std::vector<hsize_t> chunk = shape;
-    // Chunks of about 64k elements along the first axis.
+    // Chunks of about 16k elements (128 KB of doubles) along the first axis: HDF5 holds a chunk
+    // and its filter buffers per dataset write, so larger chunks raise the end-of-run peak.
     hsize_t row = total / std::max<hsize_t>(1, shape[0]);
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(shape[0], 65536 / std::max<hsize_t>(1, row)));
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(shape[0], 16384 / std::max<hsize_t>(1, row)));
     check(H5Pset_chunk(plist.get(), static_cast<int>(chunk.size()), chunk.data()), "chunking " + name);
     check(H5Pset_shuffle(plist.get()), "shuffle filter for " + name);
     check(H5Pset_deflate(plist.get(), 4), "deflate filter for " + name);

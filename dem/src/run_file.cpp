@@ -148,15 +148,17 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   f.write(g + "/particles/id", p.id, {p.size()}, true);
   write_vectors(f, g + "/position_at_build", sim.position_at_build());
   {
-    // One array at a time (the end of a run is its memory peak).
-    const std::vector<NeighborList::SeedContact> history = sim.pair_history();
-    std::vector<std::int64_t> index(history.size());
-    for (std::size_t c = 0; c < history.size(); ++c) index[c] = history[c].first;
+    // One array at a time, straight from the pair list (the end of a run is its memory peak).
+    std::vector<std::int64_t> index;
+    sim.for_each_pair_history([&](std::uint32_t i, std::uint32_t, const Vec3&) { index.push_back(i); });
     f.write(g + "/pairs/first", index, {index.size()});
-    for (std::size_t c = 0; c < history.size(); ++c) index[c] = history[c].second;
+    index.clear();
+    sim.for_each_pair_history([&](std::uint32_t, std::uint32_t j, const Vec3&) { index.push_back(j); });
     f.write(g + "/pairs/second", index, {index.size()});
-    std::vector<Vec3> shear(history.size());
-    for (std::size_t c = 0; c < history.size(); ++c) shear[c] = history[c].shear;
+    std::vector<Vec3> shear;
+    shear.reserve(index.size());
+    index = {};
+    sim.for_each_pair_history([&](std::uint32_t, std::uint32_t, const Vec3& s) { shear.push_back(s); });
     write_vectors(f, g + "/pairs/shear", shear);
   }
   std::vector<double> wall_position, wall_velocity;

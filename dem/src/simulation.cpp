@@ -279,16 +279,13 @@ SimulationState Simulation::state() const {
 }
 
 std::vector<NeighborList::SeedContact> Simulation::pair_history() const {
-  const PairList& pl = neighbors_.pairs();
-  const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
   std::size_t count = 0;
-  for (std::size_t k = 0; k < pl.pair_count(); ++k) count += pl.shear[k].squaredNorm() != 0.0;
+  for_each_pair_history([&](std::uint32_t, std::uint32_t, const Vec3&) { ++count; });
   std::vector<NeighborList::SeedContact> history;
   history.reserve(count);
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
-      if (pl.shear[k].squaredNorm() != 0.0)
-        history.push_back({static_cast<std::uint32_t>(i), pl.partner[k], pl.shear[k]});
+  for_each_pair_history([&](std::uint32_t i, std::uint32_t j, const Vec3& shear) {
+    history.push_back({i, j, shear});
+  });
   return history;
 }
 

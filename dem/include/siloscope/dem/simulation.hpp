@@ -91,6 +91,10 @@ class Simulation {
 
   // The pieces of state() without copying the particles (the run file writes them in place).
   std::vector<NeighborList::SeedContact> pair_history() const;  // contacts with history, by index
+  // Calls visit(first, second, shear) for each of pair_history()'s contacts, in its order, with
+  // no copy of the list.
+  template <class Visitor>
+  void for_each_pair_history(Visitor&& visit) const;
   const std::vector<Vec3>& position_at_build() const { return position_at_build_; }
   std::int64_t rebuild_count() const { return static_cast<std::int64_t>(neighbors_.rebuild_count()); }
 
@@ -118,6 +122,15 @@ class Simulation {
   bool needs_rebuild_ = true;
   bool forces_valid_ = false;
 };
+
+template <class Visitor>
+void Simulation::for_each_pair_history(Visitor&& visit) const {
+  const PairList& pl = neighbors_.pairs();
+  const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+      if (pl.shear[k].squaredNorm() != 0.0) visit(static_cast<std::uint32_t>(i), pl.partner[k], pl.shear[k]);
+}
 
 template <class Visitor>
 void Simulation::for_each_pair_contact(Visitor&& visit) const {
