@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "siloscope/dem/contact_batch.hpp"
 #include "siloscope/dem/contact_law.hpp"
 #include "siloscope/dem/simulation.hpp"
 
@@ -47,6 +48,33 @@ static void BM_ContactKernel(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ContactKernel);
+
+// The force loop's lane kernel: 48 touching contacts (a block's worth), per instruction set
+// (state.range(0) = KernelIsa); items are contacts.
+static void BM_ContactBatch(benchmark::State& state) {
+  const auto isa = static_cast<KernelIsa>(state.range(0));
+  if (!kernel_isa_available(isa)) {
+    state.SkipWithError("instruction set not available here");
+    return;
+  }
+  state.SetLabel(std::string(kernel_isa_name(isa)));
+  const ContactParameters p{2e5, 2e5 * 2 / 7, 50, 0, 0.5};
+  ContactBatch batch(isa);
+  constexpr int kContacts = 48;
+  batch.reset(kContacts);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int q = 0; q < kContacts; ++q)
+    batch.add(0.999 * Vec3(u(rng), u(rng), u(rng)).normalized(), 0.01 * Vec3(u(rng), u(rng), u(rng)),
+              Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)), 1e-5 * Vec3(u(rng), u(rng), 0),
+              0.5, 0.5, 1.0, 1.0);
+  for (auto _ : state) {
+    batch.evaluate(p, 1e-4);
+    benchmark::DoNotOptimize(batch.get(kForce, 0));
+  }
+  state.SetItemsProcessed(state.iterations() * kContacts);
+}
+BENCHMARK(BM_ContactBatch)->DenseRange(0, 2);
 
 static void BM_NeighborBuild(benchmark::State& state) {
   Simulation sim = lattice_column(static_cast<int>(state.range(0)), 10.0);
