@@ -82,11 +82,14 @@ TEST(Engine, SameSeedAndThreadsGiveBitIdenticalResults) {
     sim.run(20000);
     return by_id(sim);
   };
-  const auto first = final_state(2), second = final_state(2), single = final_state(1);
+  // Three threads as well: each team boundary has beads whose gather waits for the barrier.
+  const auto first = final_state(2), second = final_state(2), single = final_state(1),
+             three = final_state(3);
   omp_set_num_threads(omp_get_num_procs());
   for (std::size_t i = 0; i < first.size(); ++i) {
     ASSERT_EQ(first[i], second[i]) << i;
     ASSERT_EQ(first[i], single[i]) << i;  // the gather makes even the team size irrelevant
+    ASSERT_EQ(first[i], three[i]) << i;
   }
 }
 
