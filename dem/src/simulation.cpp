@@ -68,8 +68,6 @@ void Simulation::compute_forces() {
 
   // Pass 1: every pair once, results stored with the pair for the partner j (no two threads write
   // one place); the row's own side (gravity, then the forces on i in row order) is summed here.
-  // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
-  // gathered into lanes, evaluated a SIMD vector at a time, and scattered back in row order.
   const Vec3 g = settings_.gravity;
   std::array<ContactParameters, kWallCount> wall_law;
   std::array<std::size_t, kWallCount> enabled{};
@@ -140,7 +138,8 @@ void Simulation::compute_forces() {
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t first = b * kRows;
       const std::size_t last = std::min(n, first + kRows);
-      // schedule(static): each thread's blocks are one contiguous range, starting here.
+      // schedule(static): each thread's blocks are one contiguous range, run in order, so every
+      // row from this thread's first up to the current one is done when its gather runs.
       own_first_pair = std::min(own_first_pair, pl.row_start[first]);
       const std::size_t block_pairs = pl.row_start[last] - pl.row_start[first];
       if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
@@ -205,7 +204,7 @@ void Simulation::compute_forces() {
         }
       }
     }
-    // (implicit barrier: every row's pass 1 is done)
+    // (the implicit barrier of the loop above: every row's pass 1 is done)
     for (const std::uint32_t i : deferred) finish(i, particles_.force[i], particles_.torque[i]);
   }
   forces_valid_ = true;
