@@ -220,8 +220,18 @@ void Protocol::run(const ProgressCallback& progress) {
     advance_to(position_.stage_start_step + steps_of(scenario_.relax_time), "relax", progress, {});
     end_stage("duration");
   }
-  if (frames_.empty() || frames_.back().step != sim_.step_index())
-    frames_.push_back(Frame::of(sim_.step_index(), sim_.time(), sim_.particles()));
+  final_frame_step_ = sim_.step_index();
+}
+
+std::vector<FrameView> Protocol::frames() const {
+  std::vector<FrameView> views;
+  views.reserve(frames_.size() + 1);
+  for (const Frame& f : frames_) views.push_back({f.step, f.time, &f.particles});
+  // The final state, if the run has ended here and no stored frame holds it already.
+  if (final_frame_step_ >= 0 && final_frame_step_ == sim_.step_index() &&
+      (frames_.empty() || frames_.back().step != final_frame_step_))
+    views.push_back({sim_.step_index(), sim_.time(), &sim_.particles()});
+  return views;
 }
 
 }  // namespace siloscope::dem

@@ -58,22 +58,23 @@ void profile_series(h5::File& f, const std::string& name, const std::vector<Samp
   write_series(f, "/observables/" + name, samples, v, {slabs}, unit);
 }
 
-void write_frames(h5::File& f, const std::vector<Frame>& frames) {
+void write_frames(h5::File& f, const std::vector<FrameView>& frames) {
   if (frames.empty()) return;
   const hsize_t count = frames.size();
-  const hsize_t n = frames.back().particles.size();
+  const hsize_t n = frames.back().particles->size();
   std::vector<std::int64_t> steps;
   std::vector<double> times;
-  for (const Frame& fr : frames) steps.push_back(fr.step), times.push_back(fr.time);
+  for (const FrameView& fr : frames) steps.push_back(fr.step), times.push_back(fr.time);
   auto vectors = [&](const std::string& name, auto field) {
     std::vector<double> v;
     v.reserve(count * n * 3);
-    for (const Frame& fr : frames) {
+    for (const FrameView& fr : frames) {
       // Frames are written in id order so a bead keeps its row whatever the internal sorting.
       std::vector<const Vec3*> by_id(n, nullptr);
-      const auto& values = field(fr.particles);
-      for (std::size_t i = 0; i < fr.particles.size(); ++i)
-        if (static_cast<hsize_t>(fr.particles.id[i]) < n) by_id[fr.particles.id[i]] = &values[i];
+      const Particles& p = *fr.particles;
+      const auto& values = field(p);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (static_cast<hsize_t>(p.id[i]) < n) by_id[p.id[i]] = &values[i];
       for (hsize_t i = 0; i < n; ++i) {
         const Vec3 x = by_id[i] ? *by_id[i] : Vec3::Constant(NAN);  // not yet poured
         v.insert(v.end(), {x.x(), x.y(), x.z()});
@@ -88,7 +89,7 @@ void write_frames(h5::File& f, const std::vector<Frame>& frames) {
   vectors("velocity", [](const Particles& p) -> const std::vector<Vec3>& { return p.velocity; });
   vectors("angular_velocity",
           [](const Particles& p) -> const std::vector<Vec3>& { return p.angular_velocity; });
-  const Particles& last = frames.back().particles;
+  const Particles& last = *frames.back().particles;
   std::vector<double> radius(n), mass(n);
   std::vector<std::int64_t> id(n);
   for (std::size_t i = 0; i < last.size(); ++i) {
@@ -310,9 +311,9 @@ void write_atomically(const std::string& path, bool overwrite, const std::functi
 }  // namespace
 
 void write_sidecars(const std::string& run_path, const Protocol& protocol, bool overwrite) {
-  const auto& frames = protocol.frames();
+  const std::vector<FrameView> frames = protocol.frames();
   if (frames.empty()) return;
-  const std::size_t n = frames.back().particles.size();
+  const std::size_t n = frames.back().particles->size();
   const std::string h5_name = fs::path(run_path).filename().string();
   write_atomically(sidecar_path(run_path, ".xdmf"), overwrite, [&](std::ostream& out) {
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
@@ -341,8 +342,8 @@ void write_sidecars(const std::string& run_path, const Protocol& protocol, bool 
   const double radius = protocol.scenario().silo_radius;
   write_atomically(sidecar_path(run_path, ".dump"), overwrite, [&](std::ostream& out) {
     out.precision(10);
-    for (const Frame& fr : frames) {
-      const Particles& p = fr.particles;
+    for (const FrameView& fr : frames) {
+      const Particles& p = *fr.particles;
       double top = 0.0;
       for (const Vec3& x : p.position) top = std::max(top, x.z());
       out << "ITEM: TIMESTEP\n" << fr.step << "\nITEM: NUMBER OF ATOMS\n" << p.size()

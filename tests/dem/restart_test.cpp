@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "siloscope/dem/hdf5_file.hpp"
 #include "siloscope/dem/run_file.hpp"
 
 using namespace siloscope::dem;
@@ -57,6 +58,37 @@ TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
   ASSERT_EQ(whole.samples().size(), third.samples().size());
   EXPECT_EQ(whole.samples().back().apparent_mass, third.samples().back().apparent_mass);
   EXPECT_EQ(whole.simulation().step_index(), third.simulation().step_index());
+}
+
+TEST(RunFile, TrajectoryEndsWithTheFinalState) {
+  // Frames every 1.5 tau, so the run's end (t = 1 + 0.5 after settling) is not one of them and
+  // the last frame is the final state itself (written in place, not from a copy).
+  Protocol run(tiny({"output.frame_interval=1.5"}));
+  run.run();
+  const std::string path = temp_path("trajectory");
+  write_run_file(path, run, true);
+  const h5::File f = h5::File::open_read(path);
+  std::vector<hsize_t> shape;
+  const std::vector<double> position = f.read_doubles("/particles/grains/position/value", &shape);
+  const std::vector<double> velocity = f.read_doubles("/particles/grains/velocity/value");
+  const std::vector<std::int64_t> step = f.read_ints("/particles/grains/position/step");
+  std::filesystem::remove(path);
+  const Simulation& sim = run.simulation();
+  const Particles& p = sim.particles();
+  ASSERT_EQ(shape.size(), 3u);
+  ASSERT_GE(shape[0], 2u);  // stored frames, then the final one
+  ASSERT_EQ(shape[1], p.size());
+  ASSERT_EQ(step.size(), shape[0]);
+  EXPECT_EQ(step.back(), sim.step_index());
+  EXPECT_LT(step[step.size() - 2], step.back());
+  const std::size_t last = (shape[0] - 1) * shape[1] * 3;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t row = last + 3 * static_cast<std::size_t>(p.id[i]);
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(position[row + c], p.position[i][c]) << "bead " << p.id[i];
+      ASSERT_EQ(velocity[row + c], p.velocity[i][c]) << "bead " << p.id[i];
+    }
+  }
 }
 
 TEST(Restart, RunStartsFromAnotherRunsPacking) {

@@ -59,6 +59,13 @@ struct Frame {
   }
 };
 
+// A frame to write: a stored Frame's particles, or the simulation's own.
+struct FrameView {
+  std::int64_t step;
+  double time;
+  const Particles* particles;
+};
+
 // Reports progress: stage name, fraction done (negative when unknown), a status text.
 using ProgressCallback = std::function<void(const std::string& stage, double fraction,
                                             const Simulation& sim, const std::string& status)>;
@@ -102,7 +109,9 @@ class Protocol {
   Simulation& simulation() { return sim_; }
   const std::vector<StageRecord>& stages() const { return stages_; }
   const std::vector<Sample>& samples() const { return samples_; }
-  const std::vector<Frame>& frames() const { return frames_; }
+  // The trajectory as the writers see it: the stored frames, then, once a run has ended, the
+  // final state read in place from the simulation (no copy: the end of a run is its memory peak).
+  std::vector<FrameView> frames() const;
   const SlabGrid& slabs() const { return slabs_; }
   // Batch filling: the sample index recorded after each batch settled.
   const std::vector<std::size_t>& batch_samples() const { return batch_samples_; }
@@ -133,6 +142,7 @@ class Protocol {
   std::vector<StageRecord> stages_;
   std::vector<Sample> samples_;
   std::vector<Frame> frames_;
+  std::int64_t final_frame_step_ = -1;  // the step run() ended at: frames() adds it, live
   std::vector<std::size_t> batch_samples_;
   std::function<void(const Protocol&)> checkpoint_writer_;
   double checkpoint_interval_ = 0.0;
