@@ -64,7 +64,7 @@ SlabProfiles measure_slabs(const Simulation& sim, const SlabGrid& grid) {
     const auto kind = static_cast<WallKind>(k);
     const Wall& wall = sim.wall(kind);
     const auto& wf = sim.wall_force_on_particles(kind);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < wf.size(); ++i) {  // none for a disabled wall
       if (wf[i].squaredNorm() == 0.0) continue;
       const auto [gap, normal] = wall.surface(p.position[i]);
       virial_zz[i] += gap * normal.z() * wf[i].z();  // b = -gap n
@@ -122,7 +122,7 @@ ContactStatistics contact_statistics(const Simulation& sim, double epsilon, int 
   for (WallKind kind : {WallKind::kCylinder, WallKind::kFloor}) {
     const Wall& wall = sim.wall(kind);
     const auto& wf = sim.wall_force_on_particles(kind);
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < wf.size(); ++i) {  // none for a disabled wall
       if (wf[i].squaredNorm() == 0.0) continue;
       const auto [gap, normal] = wall.surface(p.position[i]);
       const double fn = wf[i].dot(normal);
@@ -194,7 +194,7 @@ CoarseGrainedProfile coarse_grain(const Simulation& sim, const std::vector<doubl
   for (std::size_t w = 0; w < kWallCount; ++w) {
     const auto kind = static_cast<WallKind>(w);
     const auto& wf = sim.wall_force_on_particles(kind);
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < wf.size(); ++i) {  // none for a disabled wall
       if (wf[i].squaredNorm() == 0.0) continue;
       const auto [gap, normal] = sim.wall(kind).surface(p.position[i]);
       const double z_contact = p.position[i].z() - gap * normal.z();

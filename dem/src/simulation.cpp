@@ -25,6 +25,7 @@ std::int64_t Simulation::add_particle(const Vec3& position, const Vec3& velocity
   particles_.add(position, velocity, radius, mass, id);
   particles_.angular_velocity.back() = angular_velocity;
   for (std::size_t w = 0; w < kWallCount; ++w) {
+    if (!settings_.walls[w].enabled) continue;  // a disabled wall keeps no per-bead history
     wall_shear_[w].push_back(Vec3::Zero());
     wall_force_[w].push_back(Vec3::Zero());
     wall_touching_[w].push_back(0);
@@ -42,6 +43,7 @@ void Simulation::rebuild_neighbors() {
     const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_, settings_.skin);
     permute(particles_, order);
     for (std::size_t w = 0; w < kWallCount; ++w) {
+      if (wall_shear_[w].empty()) continue;  // disabled wall
       permute(wall_shear_[w], order);
       permute(wall_force_[w], order);
       permute(wall_touching_[w], order);
@@ -75,7 +77,13 @@ void Simulation::compute_forces() {
   for (std::size_t k = 0; k < kWallCount; ++k) {
     wall_law[k] = law;
     wall_law[k].mu = settings_.walls[k].mu;
-    if (settings_.walls[k].enabled) enabled[enabled_count++] = k;
+    if (!settings_.walls[k].enabled) continue;
+    enabled[enabled_count++] = k;
+    if (wall_shear_[k].size() != n) {  // enabled since the beads were added
+      wall_shear_[k].resize(n, Vec3::Zero());
+      wall_force_[k].resize(n, Vec3::Zero());
+      wall_touching_[k].resize(n, 0);
+    }
   }
   // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
   // and its wall contacts.
@@ -292,18 +300,24 @@ void Simulation::restore(const SimulationState& st) {
   const std::size_t n = st.particles.size();
   if (st.complete && st.position_at_build.size() != n)
     throw std::invalid_argument("restart state: reference positions do not match the particles");
-  for (std::size_t w = 0; w < kWallCount; ++w)
-    if (st.wall_shear[w].size() != n || st.wall_force[w].size() != n)
+  for (std::size_t w = 0; w < kWallCount; ++w) {
+    const std::size_t size = st.wall_shear[w].size();
+    if ((size != n && size != 0) || st.wall_force[w].size() != size)
       throw std::invalid_argument("restart state: wall histories do not match the particles");
+  }
   for (const auto& c : st.pair_history)
     if (c.first >= n || c.second >= n)
       throw std::invalid_argument("restart state: a contact names a particle that does not exist");
   particles_ = st.particles;
-  wall_shear_ = st.wall_shear;
-  wall_force_ = st.wall_force;
   for (std::size_t w = 0; w < kWallCount; ++w) {
-    wall_touching_[w].resize(n);
-    for (std::size_t i = 0; i < n; ++i)
+    // Histories for the walls this simulation has: all zero where the state has none (a wall
+    // disabled when it was saved), none for a wall disabled here.
+    const bool keep = settings_.walls[w].enabled;
+    const bool given = !st.wall_shear[w].empty();
+    wall_shear_[w] = keep && given ? st.wall_shear[w] : std::vector<Vec3>(keep ? n : 0, Vec3::Zero());
+    wall_force_[w] = keep && given ? st.wall_force[w] : std::vector<Vec3>(keep ? n : 0, Vec3::Zero());
+    wall_touching_[w].assign(wall_shear_[w].size(), 0);
+    for (std::size_t i = 0; i < wall_shear_[w].size(); ++i)
       wall_touching_[w][i] = wall_force_[w][i] != Vec3::Zero() || wall_shear_[w][i] != Vec3::Zero();
   }
   if (st.complete) {
@@ -346,7 +360,7 @@ WallLoad Simulation::wall_load(WallKind kind) const {
   const std::size_t k = static_cast<std::size_t>(kind);
   const Wall& wall = settings_.walls[k];
   WallLoad load;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  for (std::size_t i = 0; i < wall_force_[k].size(); ++i) {  // none for a disabled wall
     const Vec3& f = wall_force_[k][i];
     if (f.squaredNorm() == 0.0) continue;
     const auto [gap, normal] = wall.surface(particles_.position[i]);

@@ -80,6 +80,8 @@ class Simulation {
   // Measurements: const, they never change the state.
   double kinetic_energy() const;            // translational + rotational, summed in index order
   WallLoad wall_load(WallKind kind) const;  // force and torque the grains exert on the wall
+  // Per bead, the last force of that wall on it and its tangential history there; empty for a
+  // disabled wall.
   const std::vector<Vec3>& wall_force_on_particles(WallKind kind) const {
     return wall_force_[static_cast<std::size_t>(kind)];
   }
