@@ -195,6 +195,9 @@ void write_run_file(const std::string& path, const Protocol& protocol, bool over
     f.write_string("/parameters/scenario_toml", sc.to_toml());
     for (const auto& [key, value] : sc.flat()) f.attribute("/parameters", key, value);
     f.attribute("/parameters", "units", std::string("d = bead diameter, m = bead mass, g; tau = sqrt(d/g); stress m g/d^2"));
+    // Which compiled contact kernel ran (provenance only: every kernel gives the same bits).
+    f.attribute("/parameters", "contact_kernel",
+                std::string(kernel_isa_name(protocol.simulation().kernel_isa())));
     std::vector<std::string> names;
     std::vector<std::int64_t> ends;
     std::vector<std::string> why;
