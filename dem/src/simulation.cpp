@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -131,17 +132,21 @@ void Simulation::compute_forces() {
   // row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
   constexpr std::size_t kRows = 16;
   const std::size_t blocks = (n + kRows - 1) / kRows;
+  const auto team = static_cast<std::size_t>(omp_get_max_threads());
+  if (workspaces_.size() < team) workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}, {}});
 #pragma omp parallel
   {
-    ContactBatch batch(kernel_isa_);
-    std::vector<std::uint32_t> touching_pairs;  // pair index k of each contact in the batch
+    ForceWorkspace& workspace = workspaces_[static_cast<std::size_t>(omp_get_thread_num())];
+    ContactBatch& batch = workspace.batch;
+    std::vector<std::uint32_t>& touching_pairs = workspace.touching_pairs;
     std::array<std::uint32_t, kRows + 1> row_first{};  // contacts of row first + r: [r, r + 1)
     // Pass 2 runs right after a block's pass 1, while the block's pairs are still in cache, for
     // every particle whose incoming pairs all belong to this thread's rows (so are done: they
     // precede it). The others, near the start of the thread's rows, wait for the barrier. The
     // order of every sum is the same either way.
     std::uint32_t own_first_pair = std::numeric_limits<std::uint32_t>::max();
-    std::vector<std::uint32_t> deferred;
+    std::vector<std::uint32_t>& deferred = workspace.deferred;
+    deferred.clear();
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t first = b * kRows;

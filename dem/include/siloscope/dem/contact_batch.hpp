@@ -60,7 +60,6 @@ class ContactBatch {
     }
     count_ = 0;
   }
-  std::size_t size() const { return count_; }
 
   // Appends one contact's inputs (the spins and the history are read, not kept by reference).
   void add(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,

@@ -123,6 +123,13 @@ class Simulation {
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
   bool forces_valid_ = false;
+  // Per-thread scratch of the force loop, kept across steps so that a step allocates nothing.
+  struct ForceWorkspace {
+    ContactBatch batch;
+    std::vector<std::uint32_t> touching_pairs;  // pair index k of each contact in the batch
+    std::vector<std::uint32_t> deferred;        // beads whose gather waits for the barrier
+  };
+  std::vector<ForceWorkspace> workspaces_;
 };
 
 template <class Visitor>
