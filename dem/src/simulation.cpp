@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <omp.h>
 #include <sstream>
 #include <stdexcept>
@@ -57,7 +56,7 @@ void Simulation::rebuild_neighbors() {
   needs_rebuild_ = false;
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double closing_kick) {
   if (needs_rebuild_) rebuild_neighbors();
   const std::size_t n = particles_.size();
   const double dt = settings_.dt;
@@ -87,7 +86,9 @@ void Simulation::compute_forces() {
     }
   }
   // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
-  // and its wall contacts.
+  // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
+  // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
+  // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
   const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
     for (std::uint32_t q = pl.incoming_start[i]; q < pl.incoming_start[i + 1]; ++q) {
       const PairList::Output& out = pl.output[pl.incoming_pair[q]];
@@ -126,6 +127,10 @@ void Simulation::compute_forces() {
     }
     particles_.force[i] = f;
     particles_.torque[i] = t;
+    if (closing_kick != 0.0) {
+      particles_.velocity[i] += closing_kick / m[i] * f;
+      particles_.angular_velocity[i] += closing_kick / particles_.inertia(i) * t;
+    }
   };
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
   // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
@@ -134,9 +139,12 @@ void Simulation::compute_forces() {
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
   if (workspaces_.size() < team) workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}, {}});
-#pragma omp parallel
+  balance_.prepare(team, blocks);
+#pragma omp parallel num_threads(static_cast<int>(team))
   {
-    ForceWorkspace& workspace = workspaces_[static_cast<std::size_t>(omp_get_thread_num())];
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    const double started = omp_get_wtime();
+    ForceWorkspace& workspace = workspaces_[thread];
     ContactBatch& batch = workspace.batch;
     std::vector<std::uint32_t>& touching_pairs = workspace.touching_pairs;
     std::array<std::uint32_t, kRows + 1> row_first{};  // contacts of row first + r: [r, r + 1)
@@ -144,16 +152,15 @@ void Simulation::compute_forces() {
     // every particle whose incoming pairs all belong to this thread's rows (so are done: they
     // precede it). The others, near the start of the thread's rows, wait for the barrier. The
     // order of every sum is the same either way.
-    std::uint32_t own_first_pair = std::numeric_limits<std::uint32_t>::max();
+    // Each thread's blocks are one contiguous range (balance_), run in order, so every row from
+    // this thread's first up to the current one is done when its gather runs.
+    const std::size_t own_blocks_begin = balance_.begin(thread), own_blocks_end = balance_.end(thread);
+    const std::uint32_t own_first_pair = pl.row_start[std::min(n, own_blocks_begin * kRows)];
     std::vector<std::uint32_t>& deferred = workspace.deferred;
     deferred.clear();
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
       const std::size_t first = b * kRows;
       const std::size_t last = std::min(n, first + kRows);
-      // schedule(static): each thread's blocks are one contiguous range, run in order, so every
-      // row from this thread's first up to the current one is done when its gather runs.
-      own_first_pair = std::min(own_first_pair, pl.row_start[first]);
       const std::size_t block_pairs = pl.row_start[last] - pl.row_start[first];
       if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
       // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
@@ -217,9 +224,12 @@ void Simulation::compute_forces() {
         }
       }
     }
-    // (the implicit barrier of the loop above: every row's pass 1 is done)
+    balance_.record(thread, omp_get_wtime() - started);
+#pragma omp barrier
+    // Every row's pass 1 is done.
     for (const std::uint32_t i : deferred) finish(i, particles_.force[i], particles_.torque[i]);
   }
+  balance_.end_step();
   forces_valid_ = true;
 }
 
@@ -245,12 +255,7 @@ void Simulation::step() {
   }
   const double trigger = 0.5 * settings_.skin;
   if (max_sq > trigger * trigger) needs_rebuild_ = true;
-  compute_forces();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += half / p.mass[i] * p.force[i];
-    p.angular_velocity[i] += half / p.inertia(i) * p.torque[i];
-  }
+  compute_forces(half);  // and the second half kick
   time_ += dt;
   ++step_;
   if (settings_.finite_check_every > 0 && step_ % settings_.finite_check_every == 0) check_finite();

@@ -9,6 +9,7 @@
 #include "siloscope/dem/contact_batch.hpp"
 #include "siloscope/dem/neighbor_list.hpp"
 #include "siloscope/dem/particles.hpp"
+#include "siloscope/dem/thread_balance.hpp"
 #include "siloscope/dem/walls.hpp"
 
 namespace siloscope::dem {
@@ -106,7 +107,9 @@ class Simulation {
 
  private:
   void rebuild_neighbors();
-  void compute_forces();
+  // Forces and torques of the current positions; with closing_kick = dt/2 (inside step()) also
+  // velocity Verlet's second half kick with them.
+  void compute_forces(double closing_kick = 0.0);
   void check_finite() const;
 
   SimulationSettings settings_;
@@ -130,6 +133,8 @@ class Simulation {
     std::vector<std::uint32_t> deferred;        // beads whose gather waits for the barrier
   };
   std::vector<ForceWorkspace> workspaces_;
+  // Which thread takes which row blocks; moved by measured time, never changes a result.
+  ThreadBalance balance_;
 };
 
 template <class Visitor>
