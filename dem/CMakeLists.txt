@@ -44,3 +44,7 @@ target_link_libraries(siloscope_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HD
 
 add_executable(dem app/main.cpp)
 target_link_libraries(dem PRIVATE Siloscope::dem CLI11::CLI11)
+if(SILOSCOPE_STATIC_RUNTIME AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # (Only dem: the tests share libstdc++ with the shared GoogleTest, so they keep the shared one.)
+  target_link_options(dem PRIVATE -static-libstdc++ -static-libgcc -Wl,--gc-sections)
+endif()
