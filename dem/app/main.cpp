@@ -9,6 +9,9 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "siloscope/dem/analysis.hpp"
 #include "siloscope/dem/progress.hpp"
@@ -128,6 +131,13 @@ int resume(const std::string& out, int threads, double stop_at) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Arrays of 128 KB and more get their own mappings and go back to the system when freed.
+  // glibc would otherwise raise this threshold after the first such free, and the arrays of
+  // set-up (the packing read, the first sort) would stay resident for the whole run as holes in
+  // the heap: 2.2 MB, 110 bytes per particle, at N = 20000.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
   CLI::App app{"Siloscope DEM: spheres poured into a cylindrical silo, Hertzian history contacts"};
   app.require_subcommand(1);
   std::string scenario, out = "run.h5";
