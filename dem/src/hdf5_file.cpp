@@ -1,6 +1,7 @@
 // RAII wrappers over the HDF5 C API (see hdf5_file.hpp).
 #include "siloscope/dem/hdf5_file.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <utility>
 
@@ -78,30 +79,60 @@ void ensure_parent(File& f, const std::string& path) {
   if (slash != std::string::npos && slash > 0) f.make_group(path.substr(0, slash));
 }
 
-template <class T>
-void write_dataset(File& f, const std::string& name, std::span<const T> values,
-                   const std::vector<hsize_t>& shape, hid_t type, bool compress) {
+hsize_t element_count(const std::vector<hsize_t>& shape) {
   hsize_t total = 1;
   for (hsize_t s : shape) total *= s;
-  if (total != values.size()) throw Error("HDF5: shape of " + name + " does not match its data");
+  return total;
+}
+
+// No chunk cache: chunks are written whole, so caching them would only hold memory (1 MB per
+// dataset by default, at the end of a run, its memory peak).
+Handle uncached_access(const std::string& name) {
+  Handle access(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose, "access property list for " + name);
+  check(H5Pset_chunk_cache(access.get(), 0, 0, 1.0), "chunk cache of " + name);
+  return access;
+}
+
+Handle create_dataset(File& f, const std::string& name, const std::vector<hsize_t>& shape,
+                      hid_t type, bool compress) {
   ensure_parent(f, name);
   Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
                "dataspace for " + name);
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list for " + name);
-  if (compress && total > 0) {
-    std::vector<hsize_t> chunk = shape;
-    // Chunks of about 16k elements (128 KB of doubles) along the first axis: HDF5 holds a chunk
-    // and its filter buffers per dataset write, so larger chunks raise the end-of-run peak.
-    hsize_t row = total / std::max<hsize_t>(1, shape[0]);
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(shape[0], 16384 / std::max<hsize_t>(1, row)));
+  if (compress && element_count(shape) > 0) {
+    const std::vector<hsize_t> chunk = File::chunk_shape(shape);
     check(H5Pset_chunk(plist.get(), static_cast<int>(chunk.size()), chunk.data()), "chunking " + name);
     check(H5Pset_shuffle(plist.get()), "shuffle filter for " + name);
     check(H5Pset_deflate(plist.get(), 4), "deflate filter for " + name);
   }
-  Handle set(H5Dcreate2(f.id(), name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT),
-             H5Dclose, "creating dataset " + name + " in " + f.path());
-  if (total > 0)
+  const Handle access = uncached_access(name);
+  return Handle(H5Dcreate2(f.id(), name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(), access.get()),
+                H5Dclose, "creating dataset " + name + " in " + f.path());
+}
+
+template <class T>
+void write_dataset(File& f, const std::string& name, std::span<const T> values,
+                   const std::vector<hsize_t>& shape, hid_t type, bool compress) {
+  if (element_count(shape) != values.size()) throw Error("HDF5: shape of " + name + " does not match its data");
+  const Handle set = create_dataset(f, name, shape, type, compress);
+  if (!values.empty())
     check(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "writing " + name);
+}
+
+template <class T>
+void write_block(File& f, const std::string& name, const std::vector<hsize_t>& start,
+                 const std::vector<hsize_t>& count, std::span<const T> values, hid_t type) {
+  if (element_count(count) != values.size()) throw Error("HDF5: slab of " + name + " does not match its data");
+  if (values.empty()) return;
+  const Handle access = uncached_access(name);
+  Handle set(H5Dopen2(f.id(), name.c_str(), access.get()), H5Dclose, "opening " + name + " in " + f.path());
+  Handle file_space(H5Dget_space(set.get()), H5Sclose, "dataspace of " + name);
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+        "selecting a slab of " + name);
+  Handle memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose,
+                      "memory dataspace for " + name);
+  check(H5Dwrite(set.get(), type, memory_space.get(), file_space.get(), H5P_DEFAULT, values.data()),
+        "writing a slab of " + name);
 }
 
 template <class T>
@@ -152,6 +183,28 @@ Handle string_type(std::size_t length) {
 }
 
 }  // namespace
+
+std::vector<hsize_t> File::chunk_shape(const std::vector<hsize_t>& shape) {
+  std::vector<hsize_t> chunk(shape.size(), 1);
+  hsize_t inner = 1;  // elements of a chunk in the axes after a
+  for (std::size_t a = shape.size(); a-- > 0;) {
+    chunk[a] = std::clamp<hsize_t>(kChunkElements / inner, 1, std::max<hsize_t>(1, shape[a]));
+    inner *= chunk[a];
+  }
+  return chunk;
+}
+
+void File::create(const std::string& dataset, const std::vector<hsize_t>& shape, bool integers) {
+  create_dataset(*this, dataset, shape, integers ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE, true);
+}
+void File::write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
+                      const std::vector<hsize_t>& count, std::span<const double> values) {
+  write_block(*this, dataset, start, count, values, H5T_NATIVE_DOUBLE);
+}
+void File::write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
+                      const std::vector<hsize_t>& count, std::span<const std::int64_t> values) {
+  write_block(*this, dataset, start, count, values, H5T_NATIVE_INT64);
+}
 
 void File::write(const std::string& dataset, std::span<const double> values,
                  const std::vector<hsize_t>& shape, bool compress) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 
 #include "siloscope/dem/hdf5_file.hpp"
@@ -65,41 +66,51 @@ void write_frames(h5::File& f, const std::vector<FrameView>& frames) {
   std::vector<std::int64_t> steps;
   std::vector<double> times;
   for (const FrameView& fr : frames) steps.push_back(fr.step), times.push_back(fr.time);
+  // Frames are written in id order so a bead keeps its row whatever the internal sorting.
+  constexpr std::uint32_t kNotPoured = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> index_of_id;
+  auto order_by_id = [&](const Particles& p) {
+    index_of_id.assign(n, kNotPoured);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (static_cast<hsize_t>(p.id[i]) < n) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
+  };
   auto vectors = [&](const std::string& name, auto field) {
-    std::vector<double> v;
-    v.reserve(count * n * 3);
-    for (const FrameView& fr : frames) {
-      // Frames are written in id order so a bead keeps its row whatever the internal sorting.
-      std::vector<const Vec3*> by_id(n, nullptr);
-      const Particles& p = *fr.particles;
-      const auto& values = field(p);
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (static_cast<hsize_t>(p.id[i]) < n) by_id[p.id[i]] = &values[i];
-      for (hsize_t i = 0; i < n; ++i) {
-        const Vec3 x = by_id[i] ? *by_id[i] : Vec3::Constant(NAN);  // not yet poured
-        v.insert(v.end(), {x.x(), x.y(), x.z()});
-      }
-    }
     const std::string g = "/particles/grains/" + name;
     f.write(g + "/step", steps, {count});
     f.write(g + "/time", times, {count});
-    f.write(g + "/value", v, {count, n, 3}, true);
+    f.create(g + "/value", {count, n, 3}, false);
+    for (hsize_t k = 0; k < count; ++k) {
+      const Particles& p = *frames[k].particles;
+      order_by_id(p);
+      const std::vector<Vec3>& values = field(p);
+      h5::SlabWriter<double> rows(f, g + "/value", n, 3, k);
+      for (hsize_t id = 0; id < n; ++id) {
+        const Vec3 x = index_of_id[id] == kNotPoured ? Vec3::Constant(NAN) : values[index_of_id[id]];
+        rows.push({x.x(), x.y(), x.z()});
+      }
+      rows.finish();
+    }
   };
   vectors("position", [](const Particles& p) -> const std::vector<Vec3>& { return p.position; });
   vectors("velocity", [](const Particles& p) -> const std::vector<Vec3>& { return p.velocity; });
   vectors("angular_velocity",
           [](const Particles& p) -> const std::vector<Vec3>& { return p.angular_velocity; });
   const Particles& last = *frames.back().particles;
-  std::vector<double> radius(n), mass(n);
-  std::vector<std::int64_t> id(n);
-  for (std::size_t i = 0; i < last.size(); ++i) {
-    radius[last.id[i]] = last.radius[i];
-    mass[last.id[i]] = last.mass[i];
-    id[last.id[i]] = last.id[i];
+  order_by_id(last);
+  f.create("/particles/grains/radius", {n}, false);
+  f.create("/particles/grains/mass", {n}, false);
+  f.create("/particles/grains/id", {n}, true);
+  h5::SlabWriter<double> radius(f, "/particles/grains/radius", n, 1), mass(f, "/particles/grains/mass", n, 1);
+  h5::SlabWriter<std::int64_t> id(f, "/particles/grains/id", n, 1);
+  for (hsize_t k = 0; k < n; ++k) {
+    const std::uint32_t i = index_of_id[k];
+    radius.push({i == kNotPoured ? 0.0 : last.radius[i]});
+    mass.push({i == kNotPoured ? 0.0 : last.mass[i]});
+    id.push({static_cast<std::int64_t>(k)});
   }
-  f.write("/particles/grains/radius", radius, {n});
-  f.write("/particles/grains/mass", mass, {n});
-  f.write("/particles/grains/id", id, {n});
+  radius.finish();
+  mass.finish();
+  id.finish();
   f.make_group("/particles/grains/box");
   f.attribute("/particles/grains/box", "dimension", std::vector<std::int64_t>{3});
   f.attribute("/particles/grains/box", "boundary", std::vector<std::string>{"none", "none", "none"});
@@ -149,18 +160,21 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   f.write(g + "/particles/id", p.id, {p.size()}, true);
   write_vectors(f, g + "/position_at_build", sim.position_at_build());
   {
-    // One array at a time, straight from the pair list (the end of a run is its memory peak).
-    std::vector<std::int64_t> index;
-    sim.for_each_pair_history([&](std::uint32_t i, std::uint32_t, const Vec3&) { index.push_back(i); });
-    f.write(g + "/pairs/first", index, {index.size()});
-    index.clear();
-    sim.for_each_pair_history([&](std::uint32_t, std::uint32_t j, const Vec3&) { index.push_back(j); });
-    f.write(g + "/pairs/second", index, {index.size()});
-    std::vector<Vec3> shear;
-    shear.reserve(index.size());
-    index = {};
-    sim.for_each_pair_history([&](std::uint32_t, std::uint32_t, const Vec3& s) { shear.push_back(s); });
-    write_vectors(f, g + "/pairs/shear", shear);
+    // Straight from the pair list, a chunk at a time (the end of a run is its memory peak).
+    hsize_t contacts = 0;
+    sim.for_each_pair_history([&](std::uint32_t, std::uint32_t, const Vec3&) { ++contacts; });
+    for (const char* name : {"first", "second"}) f.create(g + "/pairs/" + name, {contacts}, true);
+    f.create(g + "/pairs/shear", {contacts, 3}, false);
+    h5::SlabWriter<std::int64_t> first(f, g + "/pairs/first", contacts, 1), second(f, g + "/pairs/second", contacts, 1);
+    h5::SlabWriter<double> shear(f, g + "/pairs/shear", contacts, 3);
+    sim.for_each_pair_history([&](std::uint32_t i, std::uint32_t j, const Vec3& s) {
+      first.push({i});
+      second.push({j});
+      shear.push({s.x(), s.y(), s.z()});
+    });
+    first.finish();
+    second.finish();
+    shear.finish();
   }
   std::vector<double> wall_position, wall_velocity;
   for (std::size_t w = 0; w < kWallCount; ++w) {

@@ -130,3 +130,42 @@ TEST(Restart, CorruptOrMissingRunFileIsAClearError) {
   std::filesystem::remove(path);
   EXPECT_THROW(read_final_state(path), std::exception);
 }
+
+TEST(RunFile, SlabsCrossChunksAndFramesWithoutLosingARow) {
+  // More rows than a chunk holds, not a multiple of it, in two frames; and a 1-wide dataset.
+  const hsize_t n = 3 * (h5::File::kChunkElements / 3) + 1234;
+  const std::string path = temp_path("slabs");
+  {
+    h5::File f = h5::File::create(path);
+    f.create("/frames", {2, n, 3}, false);
+    for (hsize_t frame = 0; frame < 2; ++frame) {
+      h5::SlabWriter<double> rows(f, "/frames", n, 3, frame);
+      for (hsize_t i = 0; i < n; ++i) rows.push({double(frame), double(i), -double(i)});
+      rows.finish();
+    }
+    f.create("/ids", {n}, true);
+    h5::SlabWriter<std::int64_t> ids(f, "/ids", n, 1);
+    for (hsize_t i = 0; i < n; ++i) ids.push({std::int64_t(7 * i)});
+    ids.finish();
+    f.create("/short", {4, 3}, false);
+    h5::SlabWriter<double> short_rows(f, "/short", 4, 3);
+    short_rows.push({1, 2, 3});
+    EXPECT_THROW(short_rows.finish(), h5::Error);  // 1 row of 4: an error, not a short dataset
+    EXPECT_THROW(short_rows.push({1, 2}), h5::Error);
+  }
+  h5::File f = h5::File::open_read(path);
+  std::vector<hsize_t> shape;
+  const std::vector<double> frames = f.read_doubles("/frames", &shape);
+  ASSERT_EQ(shape, (std::vector<hsize_t>{2, n, 3}));
+  for (hsize_t frame = 0; frame < 2; ++frame)
+    for (hsize_t i = 0; i < n; ++i) {
+      const double* row = &frames[(frame * n + i) * 3];
+      ASSERT_EQ(row[0], double(frame));
+      ASSERT_EQ(row[1], double(i));
+      ASSERT_EQ(row[2], -double(i));
+    }
+  const std::vector<std::int64_t> ids = f.read_ints("/ids");
+  ASSERT_EQ(ids.size(), n);
+  for (hsize_t i = 0; i < n; ++i) ASSERT_EQ(ids[i], std::int64_t(7 * i));
+  std::filesystem::remove(path);
+}

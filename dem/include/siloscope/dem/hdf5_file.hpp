@@ -4,7 +4,10 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <initializer_list>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -51,6 +54,18 @@ class File {
   void write(const std::string& dataset, std::span<const std::int64_t> values,
              const std::vector<hsize_t>& shape, bool compress = false);
   void write_string(const std::string& dataset, const std::string& text);
+  // A dataset written in pieces (see SlabWriter in run_file.cpp): create() makes it, chunked and
+  // compressed like write(..., true); write_slab() fills the block at `start` of size `count`.
+  void create(const std::string& dataset, const std::vector<hsize_t>& shape, bool integers);
+  void write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
+                  const std::vector<hsize_t>& count, std::span<const double> values);
+  void write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
+                  const std::vector<hsize_t>& count, std::span<const std::int64_t> values);
+  // Compressed datasets are stored in chunks of at most this many elements (128 KB of doubles).
+  static constexpr hsize_t kChunkElements = 16384;
+  // The chunk shape write() and create() use for `shape`: whole trailing axes, then as much of
+  // the leading ones as fits kChunkElements.
+  static std::vector<hsize_t> chunk_shape(const std::vector<hsize_t>& shape);
 
   void attribute(const std::string& object, const std::string& name, const std::string& value);
   void attribute(const std::string& object, const std::string& name, double value);
@@ -72,6 +87,51 @@ class File {
   File(Handle h, std::string path) : handle_(std::move(h)), path_(std::move(path)) {}
   Handle handle_;
   std::string path_;
+};
+
+// Rows of a dataset made by File::create, [rows, width] (width 1: [rows]) or one frame of a
+// [frames, rows, width] one, pushed in order and written a chunk at a time: the end of a run is
+// its memory peak, and this holds one chunk, not a copy of the array.
+template <class T>
+class SlabWriter {
+ public:
+  SlabWriter(File& file, std::string dataset, hsize_t rows, hsize_t width,
+             std::optional<hsize_t> frame = std::nullopt)
+      : file_(file), dataset_(std::move(dataset)), rows_(rows), width_(width), frame_(frame),
+        rows_per_slab_(std::max<hsize_t>(1, File::kChunkElements / width)) {
+    buffer_.reserve(std::min(rows_, rows_per_slab_) * width_);
+  }
+  void push(std::initializer_list<T> row) {
+    if (row.size() != width_) throw Error("HDF5: a row of " + dataset_ + " is not " + std::to_string(width_) + " wide");
+    buffer_.insert(buffer_.end(), row.begin(), row.end());
+    if (buffer_.size() == rows_per_slab_ * width_) flush();
+  }
+  // Writes what is left; throws unless exactly `rows` rows came.
+  void finish() {
+    flush();
+    if (written_ != rows_)
+      throw Error("HDF5: " + dataset_ + " got " + std::to_string(written_) + " of " + std::to_string(rows_) + " rows");
+  }
+
+ private:
+  void flush() {
+    const hsize_t count = buffer_.size() / width_;
+    if (count == 0) return;
+    if (written_ + count > rows_) throw Error("HDF5: more than " + std::to_string(rows_) + " rows for " + dataset_);
+    std::vector<hsize_t> start{written_}, size{count};
+    if (width_ > 1 || frame_) start.push_back(0), size.push_back(width_);
+    if (frame_) start.insert(start.begin(), *frame_), size.insert(size.begin(), 1);
+    file_.write_slab(dataset_, start, size, std::span<const T>(buffer_));
+    written_ += count;
+    buffer_.clear();
+  }
+  File& file_;
+  std::string dataset_;
+  hsize_t rows_, width_;
+  std::optional<hsize_t> frame_;
+  hsize_t rows_per_slab_;
+  hsize_t written_ = 0;
+  std::vector<T> buffer_;
 };
 
 }  // namespace siloscope::dem::h5
