@@ -127,7 +127,9 @@ class Simulation {
   bool needs_rebuild_ = true;
   bool forces_valid_ = false;
   // Per-thread scratch of the force loop, kept across steps so that a step allocates nothing.
-  struct ForceWorkspace {
+  // A cache line of its own each: a thread writes its batch's count with every contact, and a
+  // neighbour's fields on the same line would bounce between the cores.
+  struct alignas(64) ForceWorkspace {
     ContactBatch batch;
     std::vector<std::uint32_t> touching_pairs;  // pair index k of each contact in the batch
     std::vector<std::uint32_t> deferred;        // beads whose gather waits for the barrier
