@@ -224,10 +224,13 @@ void Simulation::compute_forces(double closing_kick) {
         }
       }
     }
-    balance_.record(thread, omp_get_wtime() - started);
+    const double busy = omp_get_wtime() - started;
 #pragma omp barrier
     // Every row's pass 1 is done.
+    const double resumed = omp_get_wtime();
     for (const std::uint32_t i : deferred) finish(i, particles_.force[i], particles_.torque[i]);
+    // The balance counts this thread's work on both sides of the barrier, not its wait.
+    balance_.record(thread, busy + (omp_get_wtime() - resumed));
   }
   balance_.end_step();
   forces_valid_ = true;
