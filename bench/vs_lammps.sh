@@ -4,7 +4,7 @@
 #
 #   bench/vs_lammps.sh [--reps K] [--nsteps S] [--threads "1 2"] [--packing FILE.h5]
 #                      [--work DIR] [--no-silo] [--make-packing SEED]
-#                      [--seed-packings "A.h5 B.h5 ..."]
+#                      [--seed-packings "A.h5 B.h5 ..."] [--memory-slope]
 #
 # For each repeat it runs, alternately, LAMMPS with 1 and 2 MPI ranks and Siloscope with 1 and
 # 2 threads, and reports the medians of
@@ -15,7 +15,9 @@
 # with the Siloscope/LAMMPS ratio and the parallel efficiency P(T)/(T P(1)), as a Markdown
 # table; then the physics after the run (apparent mass, sigma_zz profile) of both codes, and,
 # with --seed-packings, the scatter of LAMMPS's results over packings of other seeds (one
-# 1-rank run each) to judge the Siloscope-LAMMPS difference against.
+# 1-rank run each) to judge the Siloscope-LAMMPS difference against; with --memory-slope, the
+# memory one more particle costs: (peak RSS at N - peak RSS at N/2) / (N/2), 1 thread / 1 rank,
+# N/2 being the lowest half of the packing (medians of 2 runs at N/2, of the runs above at N).
 # Needs: lmp (Debian `lammps`), mpirun (openmpi), /usr/bin/time (`time`), /usr/bin/python3
 # with numpy + h5py.  See bench/README.md.
 set -euo pipefail
@@ -32,6 +34,7 @@ WORK="$ROOT/build/vs_lammps"   # build*/ is git-ignored
 RUN_SILO=1
 MAKE_SEED=""
 SEED_PACKINGS=""
+MEMORY_SLOPE=0
 VW=0.001
 
 while [ $# -gt 0 ]; do
@@ -44,7 +47,8 @@ while [ $# -gt 0 ]; do
     --no-silo) RUN_SILO=0; shift ;;
     --make-packing) MAKE_SEED="$2"; shift 2 ;;
     --seed-packings) SEED_PACKINGS="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --memory-slope) MEMORY_SLOPE=1; shift ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -100,8 +104,8 @@ run_lammps() {  # ranks rundir [datafile]
 # apparent mass after the run. Same packing ($PACKING), NSTEPS, VW, skin 0.3 and rebuild rule
 # (any bead moved > skin/2), dt = 1e-4, `landry`, mu = mu_w = 0.5 (bench/silo_bench.toml).
 # The rate is the stepping loop's own (not start-up/IO), as LAMMPS's "Loop time" is.
-run_siloscope() {  # threads rundir
-  local t="$1" d="$2"
+run_siloscope() {  # threads rundir [packing.h5]
+  local t="$1" d="$2" packing="${3:-$PACKING}"
   local dem="$ROOT/build/bin/dem" toml="$ROOT/bench/silo_bench.toml"
   [ -x "$dem" ] && [ -f "$toml" ] || return 1
   mkdir -p "$d"
@@ -111,7 +115,7 @@ run_siloscope() {  # threads rundir
   duration=$(awk -v s="$NSTEPS" 'BEGIN {printf "%.10g", s * 1e-4}')
   /usr/bin/time -f "%M %e" -o "$d/time.txt" \
       "$dem" run "$toml" --out "$d/tmp.h5" --force --threads "$t" \
-      --set initial.packing="$PACKING" --set motion.duration="$duration" > "$d/out.txt" 2>&1 || return 1
+      --set initial.packing="$packing" --set motion.duration="$duration" > "$d/out.txt" 2>&1 || return 1
   local rss wall rate
   read -r rss wall < "$d/time.txt"
   rate=$(sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s/\1/p' "$d/out.txt" | tail -1)
@@ -194,6 +198,40 @@ for t in threads:
     else:
         print("| ratio Siloscope/LAMMPS | %d | n/a | | | n/a | |" % t)
 EOF
+
+# ------------------------------------------------------------------ memory per extra particle
+if [ "$MEMORY_SLOPE" = 1 ]; then
+  HALF=$((NATOMS / 2))
+  "$PY" "$LDIR/packing_tool.py" lowest "$PACKING" "$WORK/half.h5" --n "$HALF"
+  "$PY" "$LDIR/packing_tool.py" to-data "$WORK/half.h5" "$WORK/half.data"
+  : > "$WORK/half.txt"
+  FULL_STEPS="$NSTEPS"; NSTEPS=1000   # the peak does not grow with the steps (run_silo.in needs >= 1000)
+  for rep in 1 2; do
+    echo "lammps $(run_lammps 1 "$WORK/half_lammps_rep$rep" "$WORK/half.data")" >> "$WORK/half.txt"
+    if [ "$RUN_SILO" = 1 ] && r=$(run_siloscope 1 "$WORK/half_silo_rep$rep" "$WORK/half.h5"); then
+      echo "siloscope $r" >> "$WORK/half.txt"
+    fi
+  done
+  NSTEPS="$FULL_STEPS"
+  echo
+  echo "Memory per extra particle, 1 thread / 1 rank: (peak RSS at N = $NATOMS - at N = $HALF) / $((NATOMS - HALF))"
+  "$PY" - "$RES" "$WORK/half.txt" "$NATOMS" "$HALF" <<'EOF'
+import sys, statistics as st
+full, half = {}, {}
+for line in open(sys.argv[1]):
+    w = line.split()
+    if w[0] != "startup" and int(w[1]) == 1: full.setdefault(w[0], []).append(float(w[3]))
+for line in open(sys.argv[2]):
+    w = line.split()
+    half.setdefault(w[0], []).append(float(w[2]))
+n, h = int(sys.argv[3]), int(sys.argv[4])
+for code, name in (("siloscope", "Siloscope"), ("lammps", "LAMMPS")):
+    if code in full and code in half:
+        a, b = st.median(full[code]), st.median(half[code])
+        print("  %-9s peak RSS %.0f KB at N = %d, %.0f KB at N = %d: %.0f bytes per extra particle"
+              % (name, a, n, b, h, (a - b) * 1024.0 / (n - h)))
+EOF
+fi
 
 # ------------------------------------------------------------------ physics after the run
 echo

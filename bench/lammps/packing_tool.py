@@ -180,6 +180,10 @@ def main(argv=None):
                    help="extra /parameters attribute (string)")
     d = sp.add_parser("stats")
     d.add_argument("h5")
+    e = sp.add_parser("lowest", help="the n lowest beads of a packing (a shorter column, same silo)")
+    e.add_argument("h5")
+    e.add_argument("out")
+    e.add_argument("--n", type=int, required=True)
     args = ap.parse_args(argv)
 
     if args.cmd == "insert":
@@ -212,6 +216,14 @@ def main(argv=None):
         write_h5(args.out, ids, x, v, w, radius, step=step, time=step * args.dt, attrs=attrs)
         s = stats(ids, x, v, w, radius, args.silo_radius)
         print(" ".join("%s=%.6g" % kv for kv in s.items()))
+    elif args.cmd == "lowest":
+        ids, x, v, w, radius, step, time, attrs = read_h5(args.h5)
+        if not 0 < args.n <= len(ids):
+            raise SystemExit("lowest: --n must be in 1..%d" % len(ids))
+        keep = np.sort(np.argsort(x[:, 2], kind="stable")[:args.n])
+        attrs["made_by"] = "packing_tool.py lowest --n %d from %s" % (args.n, args.h5)
+        write_h5(args.out, np.arange(1, args.n + 1, dtype=np.int64), x[keep], v[keep], w[keep], radius[keep],
+                 step=step, time=time, attrs=attrs)
     elif args.cmd == "stats":
         ids, x, v, w, radius, step, time, attrs = read_h5(args.h5)
         s = stats(ids, x, v, w, radius, float(attrs.get("silo_radius", 10.0)))
