@@ -143,7 +143,6 @@ void Simulation::compute_forces(double closing_kick) {
 #pragma omp parallel num_threads(static_cast<int>(team))
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    const double started = omp_get_wtime();
     ForceWorkspace& workspace = workspaces_[thread];
     ContactBatch& batch = workspace.batch;
     std::vector<std::uint32_t>& touching_pairs = workspace.touching_pairs;
@@ -152,85 +151,91 @@ void Simulation::compute_forces(double closing_kick) {
     // every particle whose incoming pairs all belong to this thread's rows (so are done: they
     // precede it). The others, near the start of the thread's rows, wait for the barrier. The
     // order of every sum is the same either way.
-    // Each thread's blocks are one contiguous range (balance_), run in order, so every row from
-    // this thread's first up to the current one is done when its gather runs.
-    const std::size_t own_blocks_begin = balance_.begin(thread), own_blocks_end = balance_.end(thread);
-    const std::uint32_t own_first_pair = pl.row_start[std::min(n, own_blocks_begin * kRows)];
+    // balance_ gives range r of blocks to thread r (and, should the team be smaller than asked,
+    // ranges r, r + team size, ... in turn). A range runs in order, so every row from its first
+    // up to the current one is done when a gather runs.
     std::vector<std::uint32_t>& deferred = workspace.deferred;
     deferred.clear();
-    for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
-      const std::size_t first = b * kRows;
-      const std::size_t last = std::min(n, first + kRows);
-      const std::size_t block_pairs = pl.row_start[last] - pl.row_start[first];
-      if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
-      // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
-      // mispredicted every other pair, so the sift has none.
-      // (Row values go into locals: the stores below could otherwise alias them.)
-      std::uint32_t count = 0;
-      for (std::size_t i = first; i < last; ++i) {
-        row_first[i - first] = count;
-        const Vec3 x_i = x[i];
-        const double a_i = a[i];
-        for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-          const std::uint32_t j = pl.partner[k];
-          const double contact = a_i + a[j];
-          const bool touches = (x_i - x[j]).squaredNorm() < contact * contact;
-          touching_pairs[count] = k;
-          count += touches;
-          // Contact open: history deleted. A pair that was open at the last evaluation too holds
-          // zeros already (PairList::touching), so this is rare and well predicted (one integer
-          // comparison: "touched then, not now").
-          if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
-            pl.shear[k].setZero();
-            pl.output[k].force.setZero();
-            pl.output[k].torque_on_partner.setZero();
-            pl.touching[k] = 0;
+    const auto members = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t range = thread; range < team; range += members) {
+      const double started = omp_get_wtime();
+      const std::size_t own_blocks_begin = balance_.begin(range), own_blocks_end = balance_.end(range);
+      if (own_blocks_begin >= own_blocks_end) continue;
+      const std::uint32_t own_first_pair = pl.row_start[own_blocks_begin * kRows];
+      for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
+        const std::size_t first = b * kRows;
+        const std::size_t last = std::min(n, first + kRows);
+        const std::size_t block_pairs = pl.row_start[last] - pl.row_start[first];
+        if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
+        // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
+        // mispredicted every other pair, so the sift has none.
+        // (Row values go into locals: the stores below could otherwise alias them.)
+        std::uint32_t count = 0;
+        for (std::size_t i = first; i < last; ++i) {
+          row_first[i - first] = count;
+          const Vec3 x_i = x[i];
+          const double a_i = a[i];
+          for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+            const std::uint32_t j = pl.partner[k];
+            const double contact = a_i + a[j];
+            const bool touches = (x_i - x[j]).squaredNorm() < contact * contact;
+            touching_pairs[count] = k;
+            count += touches;
+            // Contact open: history deleted. A pair that was open at the last evaluation too holds
+            // zeros already (PairList::touching), so this is rare and well predicted (one integer
+            // comparison: "touched then, not now").
+            if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
+              pl.shear[k].setZero();
+              pl.output[k].force.setZero();
+              pl.output[k].torque_on_partner.setZero();
+              pl.touching[k] = 0;
+            }
+          }
+        }
+        row_first[last - first] = count;
+        batch.reset(count);
+        for (std::size_t i = first; i < last; ++i) {
+          const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
+          const double a_i = a[i], m_i = m[i];
+          for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
+            const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
+            batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k], a_i, a[j], m_i, m[j]);
+          }
+        }
+        batch.evaluate(law, dt);
+        const ContactBatch::Columns out = batch.columns();
+        for (std::size_t i = first; i < last; ++i) {
+          Vec3 f = m[i] * g;
+          Vec3 t = Vec3::Zero();
+          for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
+            const std::uint32_t k = touching_pairs[q];
+            const Vec3 force = out.get(kForce, q);
+            pl.shear[k] = out.get(kShear, q);
+            pl.output[k].force = force;
+            pl.output[k].torque_on_partner = out.get(kTorqueOnPartner, q);
+            pl.touching[k] = 1;
+            f += force;
+            t -= out.get(kTorqueArmRow, q);
+          }
+          // Incoming pairs are listed in pair order, so the first is the earliest row's.
+          const std::uint32_t q0 = pl.incoming_start[i];
+          if (q0 == pl.incoming_start[i + 1] || pl.incoming_pair[q0] >= own_first_pair) {
+            finish(i, f, t);
+          } else {
+            particles_.force[i] = f;
+            particles_.torque[i] = t;
+            deferred.push_back(static_cast<std::uint32_t>(i));
           }
         }
       }
-      row_first[last - first] = count;
-      batch.reset(count);
-      for (std::size_t i = first; i < last; ++i) {
-        const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
-        const double a_i = a[i], m_i = m[i];
-        for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-          const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
-          batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k], a_i, a[j], m_i, m[j]);
-        }
-      }
-      batch.evaluate(law, dt);
-      const ContactBatch::Columns out = batch.columns();
-      for (std::size_t i = first; i < last; ++i) {
-        Vec3 f = m[i] * g;
-        Vec3 t = Vec3::Zero();
-        for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-          const std::uint32_t k = touching_pairs[q];
-          const Vec3 force = out.get(kForce, q);
-          pl.shear[k] = out.get(kShear, q);
-          pl.output[k].force = force;
-          pl.output[k].torque_on_partner = out.get(kTorqueOnPartner, q);
-          pl.touching[k] = 1;
-          f += force;
-          t -= out.get(kTorqueArmRow, q);
-        }
-        // Incoming pairs are listed in pair order, so the first is the earliest row's.
-        const std::uint32_t q0 = pl.incoming_start[i];
-        if (q0 == pl.incoming_start[i + 1] || pl.incoming_pair[q0] >= own_first_pair) {
-          finish(i, f, t);
-        } else {
-          particles_.force[i] = f;
-          particles_.torque[i] = t;
-          deferred.push_back(static_cast<std::uint32_t>(i));
-        }
-      }
+      balance_.record(range, omp_get_wtime() - started);
     }
-    const double busy = omp_get_wtime() - started;
 #pragma omp barrier
     // Every row's pass 1 is done.
     const double resumed = omp_get_wtime();
     for (const std::uint32_t i : deferred) finish(i, particles_.force[i], particles_.torque[i]);
     // The balance counts this thread's work on both sides of the barrier, not its wait.
-    balance_.record(thread, busy + (omp_get_wtime() - resumed));
+    balance_.record(thread, omp_get_wtime() - resumed);
   }
   balance_.end_step();
   forces_valid_ = true;

@@ -85,11 +85,26 @@ TEST(Engine, SameSeedAndThreadsGiveBitIdenticalResults) {
   // Three threads as well: each team boundary has beads whose gather waits for the barrier.
   const auto first = final_state(2), second = final_state(2), single = final_state(1),
              three = final_state(3);
+  // A team smaller than the thread count asked for: inside another parallel region the force
+  // loop's region gets one thread, which must then take all three ranges of blocks in turn.
+  std::vector<Vec3> nested;
+  omp_set_num_threads(3);
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp master
+    {
+      Simulation sim = cloud(300, 0.3, 10);
+      sim.run(20000);
+      nested = by_id(sim);
+    }
+  }
   omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(nested.size(), first.size());
   for (std::size_t i = 0; i < first.size(); ++i) {
     ASSERT_EQ(first[i], second[i]) << i;
     ASSERT_EQ(first[i], single[i]) << i;  // the gather makes even the team size irrelevant
     ASSERT_EQ(first[i], three[i]) << i;
+    ASSERT_EQ(first[i], nested[i]) << i;
   }
 }
 
