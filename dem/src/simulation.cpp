@@ -135,7 +135,7 @@ void Simulation::compute_forces(double closing_kick) {
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
   // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
   // row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
-  constexpr std::size_t kRows = 16;
+  constexpr std::size_t kRows = kRowsPerBlock;
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
   if (workspaces_.size() < team) workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}, {}});
@@ -248,14 +248,25 @@ void Simulation::step() {
   const double half = 0.5 * dt;
   auto& p = particles_;
   double max_sq = 0.0;  // largest displacement since the last build, checked every step
-#pragma omp parallel for schedule(static) reduction(max : max_sq)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double inv_m = 1.0 / p.mass[i];
-    const double inv_i = 1.0 / p.inertia(i);
-    p.velocity[i] += half * inv_m * p.force[i];
-    p.angular_velocity[i] += half * inv_i * p.torque[i];
-    p.position[i] += dt * p.velocity[i];
-    max_sq = std::max(max_sq, (p.position[i] - position_at_build_[i]).squaredNorm());
+  // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
+  const auto team = static_cast<std::size_t>(omp_get_max_threads());
+  const bool balanced = balance_.threads() == team && balance_.end(team - 1) * kRowsPerBlock >= n;
+#pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq)
+  {
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    const auto members = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t range = thread; range < team; range += members) {
+      const std::size_t begin = balanced ? std::min(n, balance_.begin(range) * kRowsPerBlock) : n * range / team;
+      const std::size_t end = balanced ? std::min(n, balance_.end(range) * kRowsPerBlock) : n * (range + 1) / team;
+      for (std::size_t i = begin; i < end; ++i) {
+        const double inv_m = 1.0 / p.mass[i];
+        const double inv_i = 1.0 / p.inertia(i);
+        p.velocity[i] += half * inv_m * p.force[i];
+        p.angular_velocity[i] += half * inv_i * p.torque[i];
+        p.position[i] += dt * p.velocity[i];
+        max_sq = std::max(max_sq, (p.position[i] - position_at_build_[i]).squaredNorm());
+      }
+    }
   }
   for (Wall& wall : settings_.walls) {
     // Planes move with their velocity; the cylinder's geometry is invariant along its axis.

@@ -137,6 +137,7 @@ class Simulation {
   std::vector<ForceWorkspace> workspaces_;
   // Which thread takes which row blocks; moved by measured time, never changes a result.
   ThreadBalance balance_;
+  static constexpr std::size_t kRowsPerBlock = 16;  // rows of a force-loop block
 };
 
 template <class Visitor>
