@@ -97,9 +97,6 @@ void write_frames(h5::File& f, const std::vector<FrameView>& frames) {
           [](const Particles& p) -> const std::vector<Vec3>& { return p.angular_velocity; });
   const Particles& last = *frames.back().particles;
   order_by_id(last);
-  f.create("/particles/grains/radius", {n}, false);
-  f.create("/particles/grains/mass", {n}, false);
-  f.create("/particles/grains/id", {n}, true);
   h5::SlabWriter<double> radius(f, "/particles/grains/radius", n, 1), mass(f, "/particles/grains/mass", n, 1);
   h5::SlabWriter<std::int64_t> id(f, "/particles/grains/id", n, 1);
   for (hsize_t k = 0; k < n; ++k) {
@@ -163,8 +160,6 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
     // Straight from the pair list, a chunk at a time (the end of a run is its memory peak).
     hsize_t contacts = 0;
     sim.for_each_pair_history([&](std::uint32_t, std::uint32_t, const Vec3&) { ++contacts; });
-    for (const char* name : {"first", "second"}) f.create(g + "/pairs/" + name, {contacts}, true);
-    f.create(g + "/pairs/shear", {contacts, 3}, false);
     h5::SlabWriter<std::int64_t> first(f, g + "/pairs/first", contacts, 1), second(f, g + "/pairs/second", contacts, 1);
     h5::SlabWriter<double> shear(f, g + "/pairs/shear", contacts, 3);
     sim.for_each_pair_history([&](std::uint32_t i, std::uint32_t j, const Vec3& s) {

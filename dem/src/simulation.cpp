@@ -250,15 +250,14 @@ void Simulation::step() {
   double max_sq = 0.0;  // largest displacement since the last build, checked every step
   // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
-  const bool balanced = balance_.threads() == team && balance_.end(team - 1) * kRowsPerBlock >= n;
+  balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
 #pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     const auto members = static_cast<std::size_t>(omp_get_num_threads());
     for (std::size_t range = thread; range < team; range += members) {
-      const std::size_t begin = balanced ? std::min(n, balance_.begin(range) * kRowsPerBlock) : n * range / team;
-      const std::size_t end = balanced ? std::min(n, balance_.end(range) * kRowsPerBlock) : n * (range + 1) / team;
-      for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
+      for (std::size_t i = balance_.begin(range) * kRowsPerBlock; i < end; ++i) {
         const double inv_m = 1.0 / p.mass[i];
         const double inv_i = 1.0 / p.inertia(i);
         p.velocity[i] += half * inv_m * p.force[i];

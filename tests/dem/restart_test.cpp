@@ -143,11 +143,9 @@ TEST(RunFile, SlabsCrossChunksAndFramesWithoutLosingARow) {
       for (hsize_t i = 0; i < n; ++i) rows.push({double(frame), double(i), -double(i)});
       rows.finish();
     }
-    f.create("/ids", {n}, true);
     h5::SlabWriter<std::int64_t> ids(f, "/ids", n, 1);
     for (hsize_t i = 0; i < n; ++i) ids.push({std::int64_t(7 * i)});
     ids.finish();
-    f.create("/short", {4, 3}, false);
     h5::SlabWriter<double> short_rows(f, "/short", 4, 3);
     short_rows.push({1, 2, 3});
     EXPECT_THROW(short_rows.finish(), h5::Error);  // 1 row of 4: an error, not a short dataset

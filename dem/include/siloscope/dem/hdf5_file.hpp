@@ -11,6 +11,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace siloscope::dem::h5 {
@@ -89,9 +90,10 @@ class File {
   std::string path_;
 };
 
-// Rows of a dataset made by File::create, [rows, width] (width 1: [rows]) or one frame of a
-// [frames, rows, width] one, pushed in order and written a chunk at a time: the end of a run is
-// its memory peak, and this holds one chunk, not a copy of the array.
+// Rows of a compressed dataset pushed in order and written a chunk at a time: the end of a run
+// is its memory peak, and this holds one chunk, not a copy of the array. Without `frame` it
+// creates the dataset, [rows, width] (width 1: [rows]); with it, it fills frame `frame` of a
+// [frames, rows, width] dataset made by File::create.
 template <class T>
 class SlabWriter {
  public:
@@ -99,6 +101,11 @@ class SlabWriter {
              std::optional<hsize_t> frame = std::nullopt)
       : file_(file), dataset_(std::move(dataset)), rows_(rows), width_(width), frame_(frame),
         rows_per_slab_(std::max<hsize_t>(1, File::kChunkElements / width)) {
+    if (!frame_) {
+      std::vector<hsize_t> shape{rows_};
+      if (width_ > 1) shape.push_back(width_);
+      file_.create(dataset_, shape, std::is_integral_v<T>);
+    }
     buffer_.reserve(std::min(rows_, rows_per_slab_) * width_);
   }
   void push(std::initializer_list<T> row) {
