@@ -81,6 +81,8 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
   }
   line.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The run is over and measured: its pair results make room for the writer's buffers.
+  protocol.simulation().release_pair_results();
   write_run_file(out, protocol, force);
   write_sidecars(out, protocol, force);
   std::filesystem::remove(checkpoint);

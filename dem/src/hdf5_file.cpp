@@ -18,6 +18,14 @@ void check(herr_t status, const std::string& what) {
   if (status < 0) throw Error("HDF5: " + what + " failed");
 }
 
+// Closes a file and hands HDF5's free lists back to malloc: the library otherwise keeps the
+// blocks of every file it has read (~0.45 MB after the initial packing) for the rest of the run.
+herr_t close_file(hid_t id) {
+  const herr_t status = H5Fclose(id);
+  H5garbage_collect();
+  return status;
+}
+
 }  // namespace
 
 Handle::Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
@@ -38,13 +46,13 @@ Handle::~Handle() {
 }
 
 File File::create(const std::string& path) {
-  return File(Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+  return File(Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), close_file,
                      "creating '" + path + "'"),
               path);
 }
 
 File File::open_read(const std::string& path) {
-  return File(Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+  return File(Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), close_file,
                      "opening '" + path + "' (missing, or not an HDF5 file)"),
               path);
 }

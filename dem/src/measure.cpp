@@ -63,21 +63,19 @@ SlabProfiles measure_slabs(const Simulation& sim, const SlabGrid& grid) {
   for (std::size_t k = 0; k < kWallCount; ++k) {
     const auto kind = static_cast<WallKind>(k);
     const Wall& wall = sim.wall(kind);
-    const auto& wf = sim.wall_force_on_particles(kind);
-    for (std::size_t i = 0; i < wf.size(); ++i) {  // none for a disabled wall
-      if (wf[i].squaredNorm() == 0.0) continue;
+    sim.for_each_wall_force(kind, [&](std::size_t i, const Vec3& f) {
       const auto [gap, normal] = wall.surface(p.position[i]);
-      virial_zz[i] += gap * normal.z() * wf[i].z();  // b = -gap n
-      if (kind != WallKind::kCylinder) continue;
+      virial_zz[i] += gap * normal.z() * f.z();  // b = -gap n
+      if (kind != WallKind::kCylinder) return;
       const int s = slab_of(grid, p.position[i].z());
-      if (s < 0) continue;
-      const double fn = wf[i].dot(normal);
-      const Vec3 ft = wf[i] - fn * normal;
+      if (s < 0) return;
+      const double fn = f.dot(normal);
+      const Vec3 ft = f - fn * normal;
       out.sigma_rr_wall[s] += fn;
-      out.tau_rz_wall[s] += wf[i].z();
+      out.tau_rz_wall[s] += f.z();
       out.wall_mobilisation[s] += wall.mu > 0 && fn != 0 ? ft.norm() / (wall.mu * std::abs(fn)) : 0.0;
       out.wall_contacts[s] += 1.0;
-    }
+    });
   }
 
   out.sigma_zz.assign(slabs, 0.0);
@@ -121,12 +119,10 @@ ContactStatistics contact_statistics(const Simulation& sim, double epsilon, int 
   const Particles& p = sim.particles();
   for (WallKind kind : {WallKind::kCylinder, WallKind::kFloor}) {
     const Wall& wall = sim.wall(kind);
-    const auto& wf = sim.wall_force_on_particles(kind);
-    for (std::size_t i = 0; i < wf.size(); ++i) {  // none for a disabled wall
-      if (wf[i].squaredNorm() == 0.0) continue;
+    sim.for_each_wall_force(kind, [&](std::size_t i, const Vec3& f) {
       const auto [gap, normal] = wall.surface(p.position[i]);
-      const double fn = wf[i].dot(normal);
-      const double ft = (wf[i] - fn * normal).norm();
+      const double fn = f.dot(normal);
+      const double ft = (f - fn * normal).norm();
       const double ratio = wall.mu > 0 && fn != 0 ? ft / (wall.mu * std::abs(fn)) : 0.0;
       const bool at_limit = ratio >= 1.0 - epsilon;
       if (kind == WallKind::kCylinder) {
@@ -137,7 +133,7 @@ ContactStatistics contact_statistics(const Simulation& sim, double epsilon, int 
         ++st.floor_contacts;
         st.floor_at_limit += at_limit;
       }
-    }
+    });
   }
   st.coordination = p.size() ? 2.0 * st.pair_contacts / p.size() : 0.0;
   return st;
@@ -193,13 +189,11 @@ CoarseGrainedProfile coarse_grain(const Simulation& sim, const std::vector<doubl
   });
   for (std::size_t w = 0; w < kWallCount; ++w) {
     const auto kind = static_cast<WallKind>(w);
-    const auto& wf = sim.wall_force_on_particles(kind);
-    for (std::size_t i = 0; i < wf.size(); ++i) {  // none for a disabled wall
-      if (wf[i].squaredNorm() == 0.0) continue;
+    sim.for_each_wall_force(kind, [&](std::size_t i, const Vec3& f) {
       const auto [gap, normal] = sim.wall(kind).surface(p.position[i]);
       const double z_contact = p.position[i].z() - gap * normal.z();
-      add_branch(z_contact, p.position[i].z() - z_contact, wf[i].z() * (p.position[i].z() - z_contact));
-    }
+      add_branch(z_contact, p.position[i].z() - z_contact, f.z() * (p.position[i].z() - z_contact));
+    });
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double volume = 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);

@@ -175,9 +175,18 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   for (std::size_t w = 0; w < kWallCount; ++w) {
     const std::string name(kWallNames[w]);
     const WallKind kind = static_cast<WallKind>(w);
-    write_vectors(f, g + "/walls/" + name + "_shear", sim.wall_shear(kind));
-    write_vectors(f, g + "/walls/" + name + "_force", sim.wall_force_on_particles(kind));
     const Wall& wall = sim.wall(kind);
+    // Dense per bead (zero where the bead is off the wall), empty for a disabled wall.
+    const hsize_t rows = wall.enabled ? p.size() : 0;
+    h5::SlabWriter<double> shear(f, g + "/walls/" + name + "_shear", rows, 3);
+    h5::SlabWriter<double> force(f, g + "/walls/" + name + "_force", rows, 3);
+    for (hsize_t i = 0; i < rows; ++i) {
+      const Vec3 s = sim.wall_shear_on(kind, i), fw = sim.wall_force_on(kind, i);
+      shear.push({s.x(), s.y(), s.z()});
+      force.push({fw.x(), fw.y(), fw.z()});
+    }
+    shear.finish();
+    force.finish();
     wall_position.push_back(wall.position);
     wall_velocity.insert(wall_velocity.end(), {wall.velocity.x(), wall.velocity.y(), wall.velocity.z()});
   }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <omp.h>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,13 +25,7 @@ std::int64_t Simulation::add_particle(const Vec3& position, const Vec3& velocity
   const auto id = static_cast<std::int64_t>(particles_.size());
   particles_.add(position, velocity, radius, mass, id);
   particles_.angular_velocity.back() = angular_velocity;
-  for (std::size_t w = 0; w < kWallCount; ++w) {
-    if (!settings_.walls[w].enabled) continue;  // a disabled wall keeps no per-bead history
-    wall_shear_[w].push_back(Vec3::Zero());
-    wall_force_[w].push_back(Vec3::Zero());
-    wall_touching_[w].push_back(0);
-  }
-  position_at_build_.push_back(position);
+  position_at_build_.push_back(position);  // the wall lists follow at the rebuild
   needs_rebuild_ = true;
   forces_valid_ = false;
   return id;
@@ -39,21 +34,70 @@ std::int64_t Simulation::add_particle(const Vec3& position, const Vec3& velocity
 void Simulation::rebuild_neighbors() {
   const bool sort = settings_.sort_every > 0 &&
                     neighbors_.rebuild_count() % static_cast<std::size_t>(settings_.sort_every) == 0;
+  std::vector<std::uint32_t> order;
   if (sort) {
-    const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_, settings_.skin);
+    order = neighbors_.spatial_order(particles_, settings_.skin);
     permute(particles_, order);
-    for (std::size_t w = 0; w < kWallCount; ++w) {
-      if (wall_shear_[w].empty()) continue;  // disabled wall
-      permute(wall_shear_[w], order);
-      permute(wall_force_[w], order);
-      permute(wall_touching_[w], order);
-    }
-    neighbors_.rebuild(particles_, settings_.skin, &order);
-  } else {
-    neighbors_.rebuild(particles_, settings_.skin, nullptr);
   }
+  neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr);
   position_at_build_ = particles_.position;
+  rebuild_wall_contacts(sort ? &order : nullptr);
   needs_rebuild_ = false;
+}
+
+namespace {
+struct WallHistory {
+  Vec3 shear, force;
+};
+}  // namespace
+
+template <class History>
+void Simulation::build_wall_contacts(std::size_t k, History&& history) {
+  const Wall& wall = settings_.walls[k];
+  const std::size_t n = particles_.size();
+  WallContactList list;
+  list.wall_position_at_build = wall.position;
+  list.record_of.assign(n, -1);
+  // A bead at least a + skin from the wall (with a margin for rounding) cannot touch it before
+  // this list is built again; one with history is kept whatever the geometry says.
+  const double reach = settings_.skin * (1.0 + 1e-9);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::optional<WallHistory> carried = history(i);
+    if (!carried && wall.clearly_apart(position_at_build_[i], particles_.radius[i] + reach)) continue;
+    list.record_of[i] = static_cast<std::int32_t>(list.bead.size());
+    list.bead.push_back(static_cast<std::uint32_t>(i));
+    list.shear.push_back(carried ? carried->shear : Vec3::Zero());
+    list.force.push_back(carried ? carried->force : Vec3::Zero());
+    list.touching.push_back(carried ? 1 : 0);
+  }
+  wall_contacts_[k] = std::move(list);
+}
+
+void Simulation::rebuild_wall_contacts(const std::vector<std::uint32_t>* new_to_old) {
+  for (std::size_t k = 0; k < kWallCount; ++k) {
+    if (!settings_.walls[k].enabled) {
+      wall_contacts_[k] = WallContactList{};
+      continue;
+    }
+    const WallContactList old = std::move(wall_contacts_[k]);
+    build_wall_contacts(k, [&](std::size_t i) -> std::optional<WallHistory> {
+      const std::size_t before = new_to_old ? (*new_to_old)[i] : i;
+      if (before >= old.record_of.size() || old.record_of[before] < 0) return std::nullopt;
+      const auto r = static_cast<std::size_t>(old.record_of[before]);
+      if (!old.touching[r]) return std::nullopt;
+      return WallHistory{old.shear[r], old.force[r]};
+    });
+  }
+}
+
+Vec3 Simulation::wall_force_on(WallKind kind, std::size_t i) const {
+  const WallContactList& list = wall_contacts_[static_cast<std::size_t>(kind)];
+  return i < list.record_of.size() && list.record_of[i] >= 0 ? list.force[list.record_of[i]] : Vec3::Zero();
+}
+
+Vec3 Simulation::wall_shear_on(WallKind kind, std::size_t i) const {
+  const WallContactList& list = wall_contacts_[static_cast<std::size_t>(kind)];
+  return i < list.record_of.size() && list.record_of[i] >= 0 ? list.shear[list.record_of[i]] : Vec3::Zero();
 }
 
 void Simulation::compute_forces(double closing_kick) {
@@ -68,23 +112,29 @@ void Simulation::compute_forces(double closing_kick) {
   const auto& a = particles_.radius;
   const auto& m = particles_.mass;
 
+  // Released after a run (release_pair_results): a pair open now reads zeros, a touching one
+  // writes its result before any gather reads it.
+  if (pl.output.size() != pl.pair_count()) pl.output.assign(pl.pair_count(), PairList::Output{});
   // Pass 1: every pair once, results stored with the pair for the partner j (no two threads write
   // one place); the row's own side (gravity, then the forces on i in row order) is summed here.
   const Vec3 g = settings_.gravity;
   std::array<ContactParameters, kWallCount> wall_law;
   std::array<std::size_t, kWallCount> enabled{};
   std::size_t enabled_count = 0;
+  bool walls_changed = false;
   for (std::size_t k = 0; k < kWallCount; ++k) {
     wall_law[k] = law;
     wall_law[k].mu = settings_.walls[k].mu;
-    if (!settings_.walls[k].enabled) continue;
-    enabled[enabled_count++] = k;
-    if (wall_shear_[k].size() != n) {  // enabled since the beads were added
-      wall_shear_[k].resize(n, Vec3::Zero());
-      wall_force_[k].resize(n, Vec3::Zero());
-      wall_touching_[k].resize(n, 0);
-    }
+    const Wall& wall = settings_.walls[k];
+    const WallContactList& list = wall_contacts_[k];
+    // Lists again when a wall was switched on or off, or has moved skin/2 since its list.
+    walls_changed = walls_changed ||
+                    (wall.enabled ? list.record_of.size() != n ||
+                                        std::abs(wall.position - list.wall_position_at_build) > 0.5 * settings_.skin
+                                  : !list.record_of.empty());
+    if (wall.enabled) enabled[enabled_count++] = k;
   }
+  if (walls_changed) rebuild_wall_contacts(nullptr);
   // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
   // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
   // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
@@ -97,16 +147,22 @@ void Simulation::compute_forces(double closing_kick) {
     }
     for (std::size_t e = 0; e < enabled_count; ++e) {
       const std::size_t k = enabled[e];
+      WallContactList& list = wall_contacts_[k];
+      const std::int32_t record = list.record_of[i];
+      if (record < 0) continue;  // too far from the wall to touch it before the next list
       const Wall& wall = settings_.walls[k];
       const bool apart = wall.clearly_apart(x[i], a[i]);
       const auto [gap, normal] = apart ? Wall::Surface{a[i], Vec3::UnitZ()} : wall.surface(x[i]);
+      Vec3& shear = list.shear[record];
+      Vec3& wall_force = list.force[record];
+      std::uint8_t& touching = list.touching[record];
       if (gap >= a[i]) {
         // Contact open: history deleted. Beads that were not touching this wall either hold
-        // zeros already (wall_touching_), so they cost a byte's load and no store.
-        if (wall_touching_[k][i]) {
-          wall_shear_[k][i].setZero();
-          wall_force_[k][i].setZero();
-          wall_touching_[k][i] = 0;
+        // zeros already (touching), so they cost a byte's load and no store.
+        if (touching) {
+          shear.setZero();
+          wall_force.setZero();
+          touching = 0;
         }
         continue;
       }
@@ -118,11 +174,11 @@ void Simulation::compute_forces(double closing_kick) {
       c.relative_velocity = v[i] - wall.velocity - arm * w[i].cross(normal);
       c.hertz_diameter = 2.0 * a[i];
       c.effective_mass = m[i];
-      const ContactForce fw = hertz_history_force(wall_law[k], c, wall_shear_[k][i], dt);
-      wall_shear_[k][i] = fw.shear;
-      wall_force_[k][i] = fw.normal_force + fw.tangential_force;
-      wall_touching_[k][i] = 1;
-      f += wall_force_[k][i];
+      const ContactForce fw = hertz_history_force(wall_law[k], c, shear, dt);
+      shear = fw.shear;
+      wall_force = fw.normal_force + fw.tangential_force;
+      touching = 1;
+      f += wall_force;
       t += (-arm * normal).cross(fw.tangential_force);
     }
     particles_.force[i] = f;
@@ -241,6 +297,10 @@ void Simulation::compute_forces(double closing_kick) {
   forces_valid_ = true;
 }
 
+void Simulation::release_pair_results() {
+  std::vector<PairList::Output>().swap(neighbors_.pairs().output);
+}
+
 void Simulation::step() {
   if (!forces_valid_) compute_forces();
   const std::size_t n = particles_.size();
@@ -301,8 +361,17 @@ SimulationState Simulation::state() const {
   st.particles = particles_;
   st.position_at_build = position_at_build_;
   st.pair_history = pair_history();
-  st.wall_shear = wall_shear_;
-  st.wall_force = wall_force_;
+  for (std::size_t w = 0; w < kWallCount; ++w) {
+    // Dense per bead, as before the lists: all zero far from the wall, empty for a disabled one.
+    if (!settings_.walls[w].enabled) continue;
+    const auto kind = static_cast<WallKind>(w);
+    st.wall_shear[w].resize(particles_.size());
+    st.wall_force[w].resize(particles_.size());
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      st.wall_shear[w][i] = wall_shear_on(kind, i);
+      st.wall_force[w][i] = wall_force_on(kind, i);
+    }
+  }
   for (std::size_t w = 0; w < kWallCount; ++w) {
     st.wall_position[w] = settings_.walls[w].position;
     st.wall_velocity[w] = settings_.walls[w].velocity;
@@ -337,27 +406,30 @@ void Simulation::restore(const SimulationState& st) {
     if (c.first >= n || c.second >= n)
       throw std::invalid_argument("restart state: a contact names a particle that does not exist");
   particles_ = st.particles;
-  for (std::size_t w = 0; w < kWallCount; ++w) {
-    // Histories for the walls this simulation has: all zero where the state has none (a wall
-    // disabled when it was saved), none for a wall disabled here.
-    const bool keep = settings_.walls[w].enabled;
-    const bool given = !st.wall_shear[w].empty();
-    wall_shear_[w] = keep && given ? st.wall_shear[w] : std::vector<Vec3>(keep ? n : 0, Vec3::Zero());
-    wall_force_[w] = keep && given ? st.wall_force[w] : std::vector<Vec3>(keep ? n : 0, Vec3::Zero());
-    wall_touching_[w].assign(wall_shear_[w].size(), 0);
-    for (std::size_t i = 0; i < wall_shear_[w].size(); ++i)
-      wall_touching_[w][i] = wall_force_[w][i] != Vec3::Zero() || wall_shear_[w][i] != Vec3::Zero();
-  }
   if (st.complete) {
     for (std::size_t w = 0; w < kWallCount; ++w) {
       settings_.walls[w].position = st.wall_position[w];
       settings_.walls[w].velocity = st.wall_velocity[w];
     }
   }
+  position_at_build_ = st.complete ? st.position_at_build : particles_.position;
+  for (std::size_t w = 0; w < kWallCount; ++w) {
+    // Histories for the walls this simulation has: none where the state has none (a wall
+    // disabled when it was saved), and no list for a wall disabled here.
+    if (!settings_.walls[w].enabled) {
+      wall_contacts_[w] = WallContactList{};
+      continue;
+    }
+    const std::vector<Vec3>& shear = st.wall_shear[w];
+    const std::vector<Vec3>& force = st.wall_force[w];
+    build_wall_contacts(w, [&](std::size_t i) -> std::optional<WallHistory> {
+      if (shear.empty() || (shear[i] == Vec3::Zero() && force[i] == Vec3::Zero())) return std::nullopt;
+      return WallHistory{shear[i], force[i]};
+    });
+  }
   time_ = st.time;
   step_ = st.step;
   if (!st.complete) {
-    position_at_build_ = particles_.position;
     needs_rebuild_ = true;
     forces_valid_ = false;
     return;
@@ -368,7 +440,6 @@ void Simulation::restore(const SimulationState& st) {
   at_build.position = st.position_at_build;
   neighbors_.rebuild_with_history(at_build, settings_.skin, st.pair_history);
   neighbors_.set_rebuild_count(static_cast<std::size_t>(st.rebuilds));
-  position_at_build_ = st.position_at_build;
   needs_rebuild_ = false;
   // Forces of the last evaluation come with the state; evaluating again would add v_t dt to the
   // history a second time.
@@ -385,17 +456,14 @@ double Simulation::kinetic_energy() const {
 }
 
 WallLoad Simulation::wall_load(WallKind kind) const {
-  const std::size_t k = static_cast<std::size_t>(kind);
-  const Wall& wall = settings_.walls[k];
+  const Wall& wall = settings_.walls[static_cast<std::size_t>(kind)];
   WallLoad load;
-  for (std::size_t i = 0; i < wall_force_[k].size(); ++i) {  // none for a disabled wall
-    const Vec3& f = wall_force_[k][i];
-    if (f.squaredNorm() == 0.0) continue;
+  for_each_wall_force(kind, [&](std::size_t i, const Vec3& f) {
     const auto [gap, normal] = wall.surface(particles_.position[i]);
     const Vec3 contact_point = particles_.position[i] - gap * normal;
     load.force -= f;
     load.torque -= contact_point.cross(f);
-  }
+  });
   return load;
 }
 

@@ -178,8 +178,8 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
     const PairList& pl = sim.neighbors().pairs();
     for (std::size_t k = 0; k < pl.pair_count(); ++k)
       pair_touched = pair_touched || pl.shear[k].squaredNorm() > 0.0;
-    for (const Vec3& f : sim.wall_shear(WallKind::kFloor))
-      floor_touched = floor_touched || f.squaredNorm() > 0.0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      floor_touched = floor_touched || sim.wall_shear_on(WallKind::kFloor, i).squaredNorm() > 0.0;
   }
   ASSERT_TRUE(pair_touched);
   ASSERT_TRUE(floor_touched);
@@ -196,8 +196,8 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_GT(p.position[i].z(), 0.5);
-    EXPECT_EQ(sim.wall_shear(WallKind::kFloor)[i], Vec3::Zero());
-    EXPECT_EQ(sim.wall_force_on_particles(WallKind::kFloor)[i], Vec3::Zero());
+    EXPECT_EQ(sim.wall_shear_on(WallKind::kFloor, i), Vec3::Zero());
+    EXPECT_EQ(sim.wall_force_on(WallKind::kFloor, i), Vec3::Zero());
     // Free flight: the forces the integrator uses are zero, so no stale contact acts.
     EXPECT_EQ(p.force[i], Vec3::Zero());
     EXPECT_EQ(p.torque[i], Vec3::Zero());

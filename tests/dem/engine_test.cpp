@@ -126,3 +126,62 @@ TEST(Engine, NegativeRadiusIsRejected) {
   Simulation sim(SimulationSettings{});
   EXPECT_THROW(sim.add_particle(Vec3::Zero(), Vec3::Zero(), -0.5, 1.0), std::invalid_argument);
 }
+
+TEST(WallContacts, AFloorRisingFromFarAwayStillMeetsTheBead) {
+  // The bead rests, so the neighbour list is never rebuilt: only the floor's own motion can
+  // bring the bead into the floor's contact list. Were it missed, the floor would pass through.
+  SimulationSettings s;
+  s.gravity = Vec3::Zero();
+  s.skin = 0.3;
+  s.walls[1].position = 4.0;
+  Simulation sim(s);
+  sim.add_particle(Vec3(0, 0, 3.0), Vec3::Zero(), 0.5, 1.0);  // 2.5 d above the floor's reach
+  sim.wall(WallKind::kFloor).velocity = Vec3(0, 0, 0.5);
+  double largest_push = 0.0;
+  for (int step = 0; step < 80000; ++step) {  // 8 tau: the floor travels 4 d
+    if (step == 45000) {  // the floor at z = 2.25, still 0.25 d short of the bead
+      ASSERT_EQ(sim.neighbors().rebuild_count(), 1u);
+      ASSERT_EQ(sim.particles().position[0].z(), 3.0);
+    }
+    sim.step();
+    largest_push = std::max(largest_push, sim.wall_force_on(WallKind::kFloor, 0).z());
+  }
+  EXPECT_GT(largest_push, 0.0);
+  const double floor = sim.wall(WallKind::kFloor).position;
+  EXPECT_GT(sim.particles().position[0].z() - floor, 0.49);  // riding on the floor, not below it
+  EXPECT_GT(sim.particles().velocity[0].z(), 0.4);
+}
+
+TEST(Engine, ReleasedPairResultsComeBackWithTheSameBits) {
+  // A pile: columns of beads just touching, on the floor, compressed by gravity.
+  const auto pile = [] {
+    SimulationSettings s;
+    s.walls[1].position = 4.0;
+    s.sort_every = 2;
+    Simulation sim(s);
+    for (int ix = 0; ix < 5; ++ix)
+      for (int iy = 0; iy < 5; ++iy)
+        for (int iz = 0; iz < 6; ++iz)
+          sim.add_particle(Vec3(1.01 * (ix - 2) + 0.02 * iz, 1.01 * (iy - 2), 0.5 + iz), Vec3::Zero(), 0.5, 1.0);
+    return sim;
+  };
+  Simulation kept = pile(), released = pile();
+  kept.run(5000);
+  released.run(5000);
+  std::size_t contacts = 0;
+  kept.for_each_pair_contact([&](const PairContactView&) { ++contacts; });
+  ASSERT_GT(contacts, 50u);
+  released.release_pair_results();
+  EXPECT_THROW(released.for_each_pair_contact([](const PairContactView&) {}), std::logic_error);
+  kept.run(2000);
+  released.run(2000);
+  const auto a = by_id(kept), b = by_id(released);
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+  std::size_t again = 0;
+  released.for_each_pair_contact([&](const PairContactView&) { ++again; });
+  EXPECT_EQ(again, [&] {
+    std::size_t n = 0;
+    kept.for_each_pair_contact([&](const PairContactView&) { ++n; });
+    return n;
+  }());
+}

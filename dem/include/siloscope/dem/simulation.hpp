@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "siloscope/dem/contact_law.hpp"
@@ -81,16 +82,21 @@ class Simulation {
   // Measurements: const, they never change the state.
   double kinetic_energy() const;            // translational + rotational, summed in index order
   WallLoad wall_load(WallKind kind) const;  // force and torque the grains exert on the wall
-  // Per bead, the last force of that wall on it and its tangential history there; empty for a
-  // disabled wall.
-  const std::vector<Vec3>& wall_force_on_particles(WallKind kind) const {
-    return wall_force_[static_cast<std::size_t>(kind)];
-  }
-  const std::vector<Vec3>& wall_shear(WallKind kind) const {
-    return wall_shear_[static_cast<std::size_t>(kind)];
-  }
+  // The last force of that wall on bead i and the bead's tangential history there; zero when it
+  // did not touch the wall (or the wall is disabled).
+  Vec3 wall_force_on(WallKind kind, std::size_t i) const;
+  Vec3 wall_shear_on(WallKind kind, std::size_t i) const;
+  // Calls visit(i, force) for each bead on which that wall's last force is non-zero, by index.
   template <class Visitor>
-  void for_each_pair_contact(Visitor&& visit) const;
+  void for_each_wall_force(WallKind kind, Visitor&& visit) const;
+  template <class Visitor>
+  void for_each_pair_contact(Visitor&& visit) const;  // throws after release_pair_results()
+
+  // Frees the pair results of the last evaluation, a third of the engine's memory, which only
+  // for_each_pair_contact and the next step read: called once a run is over, before its output
+  // is written (that is the run's memory peak otherwise). The state is untouched; the next step
+  // evaluates the results again with the same bits.
+  void release_pair_results();
 
   // The pieces of state() without copying the particles (the run file writes them in place).
   std::vector<NeighborList::SeedContact> pair_history() const;  // contacts with history, by index
@@ -117,11 +123,28 @@ class Simulation {
   Particles particles_;
   NeighborList neighbors_;
   std::vector<Vec3> position_at_build_;
-  std::array<std::vector<Vec3>, kWallCount> wall_shear_;
-  std::array<std::vector<Vec3>, kWallCount> wall_force_;
-  // 1 while the bead touched that wall at the last evaluation; 0 means its shear and force there
-  // are zero (so a bead that stays off the wall needs no store).
-  std::array<std::vector<std::uint8_t>, kWallCount> wall_touching_;
+  // Per wall, the beads that can touch it before its list is built again, with their history
+  // there. A bead farther than its radius plus the skin from the wall at the build cannot reach
+  // it before then: it moves at most skin/2 before the next neighbour build, and the lists are
+  // built again once the wall has moved skin/2. So the cylinder keeps records for the outer
+  // ring of beads, not for all of them (issue 6: 4 bytes per bead and wall instead of 49).
+  struct WallContactList {
+    std::vector<std::int32_t> record_of;  // per bead: its record, or -1 (too far to touch)
+    std::vector<std::uint32_t> bead;      // per record, ascending
+    std::vector<Vec3> shear;              // Delta s_t of the bead on the wall
+    std::vector<Vec3> force;              // the wall's last force on the bead
+    // 1 while the bead touched the wall at the last evaluation; 0 means its shear and force are
+    // zero (so a bead that stays off the wall needs no store).
+    std::vector<std::uint8_t> touching;
+    double wall_position_at_build = 0.0;
+  };
+  std::array<WallContactList, kWallCount> wall_contacts_;
+  // Builds the enabled walls' lists from position_at_build_ and carries the history over (beads
+  // re-ordered by `new_to_old`, if given); a disabled wall's list is emptied.
+  void rebuild_wall_contacts(const std::vector<std::uint32_t>* new_to_old);
+  // Builds wall k's list with the history of bead i taken from history(i) -> const record or null.
+  template <class History>
+  void build_wall_contacts(std::size_t k, History&& history);
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
@@ -150,8 +173,17 @@ void Simulation::for_each_pair_history(Visitor&& visit) const {
 }
 
 template <class Visitor>
+void Simulation::for_each_wall_force(WallKind kind, Visitor&& visit) const {
+  const WallContactList& list = wall_contacts_[static_cast<std::size_t>(kind)];
+  for (std::size_t r = 0; r < list.bead.size(); ++r)
+    if (list.force[r].squaredNorm() != 0.0) visit(static_cast<std::size_t>(list.bead[r]), list.force[r]);
+}
+
+template <class Visitor>
 void Simulation::for_each_pair_contact(Visitor&& visit) const {
   const PairList& pl = neighbors_.pairs();
+  if (pl.output.size() != pl.pair_count())
+    throw std::logic_error("pair contacts measured after release_pair_results(): step first");
   const auto& x = particles_.position;
   const auto& a = particles_.radius;
   const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
