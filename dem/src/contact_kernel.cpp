@@ -52,7 +52,7 @@ static_assert(ContactBatch::kMaxWidth % Lane::size() == 0);
     const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
     store3(kShear, q, cf.shear);
     store3(kForce, q, cf.normal_force + cf.tangential_force);
-    store3(kTorqueOnPartner, q, (a_j - h) * torque_axis);
+    ((a_j - h) / r).copy_to(values + kPartnerLever * stride + q, stdx::element_aligned);
     store3(kTorqueArmRow, q, (a_i - h) * torque_axis);
   }
 }

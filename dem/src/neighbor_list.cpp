@@ -208,8 +208,15 @@ void NeighborList::build(const Particles& particles, double skin,
   for (std::uint32_t j : next.partner) ++next.incoming_start[j + 1];
   for (std::size_t i = 0; i < n; ++i) next.incoming_start[i + 1] += next.incoming_start[i];
   next.incoming_pair.resize(total);
+  next.incoming_row.resize(total);
   std::vector<std::uint32_t> fill(next.incoming_start.begin(), next.incoming_start.end() - 1);
-  for (std::uint32_t k = 0; k < total; ++k) next.incoming_pair[fill[next.partner[k]]++] = k;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = next.row_start[i]; k < next.row_start[i + 1]; ++k) {
+      const std::uint32_t q = fill[next.partner[k]]++;
+      next.incoming_pair[q] = k;
+      next.incoming_row[q] = i;
+    }
+  }
 
   pairs_ = std::move(next);
   ++rebuilds_;

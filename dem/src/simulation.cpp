@@ -143,7 +143,7 @@ void Simulation::compute_forces(double closing_kick) {
     for (std::uint32_t q = pl.incoming_start[i]; q < pl.incoming_start[i + 1]; ++q) {
       const PairList::Output& out = pl.output[pl.incoming_pair[q]];
       f -= out.force;
-      t -= out.torque_on_partner;
+      t -= out.partner_lever * (x[pl.incoming_row[q]] - x[i]).cross(out.force);
     }
     for (std::size_t e = 0; e < enabled_count; ++e) {
       const std::size_t k = enabled[e];
@@ -242,8 +242,7 @@ void Simulation::compute_forces(double closing_kick) {
             // comparison: "touched then, not now").
             if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
               pl.shear[k].setZero();
-              pl.output[k].force.setZero();
-              pl.output[k].torque_on_partner.setZero();
+              pl.output[k] = PairList::Output{};
               pl.touching[k] = 0;
             }
           }
@@ -267,8 +266,7 @@ void Simulation::compute_forces(double closing_kick) {
             const std::uint32_t k = touching_pairs[q];
             const Vec3 force = out.get(kForce, q);
             pl.shear[k] = out.get(kShear, q);
-            pl.output[k].force = force;
-            pl.output[k].torque_on_partner = out.get(kTorqueOnPartner, q);
+            pl.output[k] = {force, out.scalar(kPartnerLever, q)};
             pl.touching[k] = 1;
             f += force;
             t -= out.get(kTorqueArmRow, q);

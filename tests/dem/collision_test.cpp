@@ -191,7 +191,7 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   for (std::size_t k = 0; k < pl.pair_count(); ++k) {
     EXPECT_EQ(pl.shear[k], Vec3::Zero());
     EXPECT_EQ(pl.output[k].force, Vec3::Zero());
-    EXPECT_EQ(pl.output[k].torque_on_partner, Vec3::Zero());
+    EXPECT_EQ(pl.output[k].partner_lever, 0.0);
     EXPECT_EQ(pl.touching[k], 0);
   }
   for (std::size_t i = 0; i < p.size(); ++i) {

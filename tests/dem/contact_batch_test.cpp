@@ -44,6 +44,7 @@ std::vector<Contact> random_contacts(int count) {
 // The force loop's contact geometry, written out with Eigen, then the scalar law.
 struct Expected {
   Vec3 force, shear, torque_on_partner, torque_arm_row;
+  double partner_lever;
   bool sliding;
 };
 Expected scalar_law(const ContactParameters& law, const Contact& p, double dt) {
@@ -59,7 +60,7 @@ Expected scalar_law(const ContactParameters& law, const Contact& p, double dt) {
   const ContactForce f = hertz_history_force(law, c, p.shear, dt);
   const Vec3 axis = c.normal.cross(f.tangential_force);
   return {f.normal_force + f.tangential_force, f.shear, (p.radius_partner - h) * axis,
-          (p.radius_row - h) * axis, f.sliding};
+          (p.radius_row - h) * axis, (p.radius_partner - h) / r, f.sliding};
 }
 
 }  // namespace
@@ -91,9 +92,13 @@ TEST(ContactBatch, EveryInstructionSetGivesTheScalarLawsBits) {
       for (int axis = 0; axis < 3; ++axis) {
         EXPECT_EQ(batch.get(kForce, q)[axis], e.force[axis]) << "contact " << q;
         EXPECT_EQ(batch.get(kShear, q)[axis], e.shear[axis]) << "contact " << q;
-        EXPECT_EQ(batch.get(kTorqueOnPartner, q)[axis], e.torque_on_partner[axis]) << "contact " << q;
         EXPECT_EQ(batch.get(kTorqueArmRow, q)[axis], e.torque_arm_row[axis]) << "contact " << q;
       }
+      EXPECT_EQ(batch.scalar(kPartnerLever, q), e.partner_lever) << "contact " << q;
+      // The gather's torque on j, lever (x_i - x_j) x F, is (a_j - h) n x F_t up to rounding.
+      const Vec3 torque_on_partner = batch.scalar(kPartnerLever, q) * contacts[q].separation.cross(batch.get(kForce, q));
+      EXPECT_LT((torque_on_partner - e.torque_on_partner).norm(), 1e-12 * (1.0 + e.torque_on_partner.norm()))
+          << "contact " << q;
     }
   }
   EXPECT_GE(tested, 1);

@@ -34,9 +34,9 @@ enum ContactField : std::size_t {
   kMassRow = 17,          // in: m_i
   kMassPartner = 18,      // in: m_j
   kForce = 19,            // out: force on i
-  kTorqueOnPartner = 22,  // out: (a_j - h) n x F_t, the torque on j (h = delta/2)
-  kTorqueArmRow = 25,     // out: (a_i - h) n x F_t; the torque on i is minus it
-  kContactFieldCount = 28
+  kPartnerLever = 22,     // out: (a_j - h)/r (h = delta/2): the torque on j is minus it times (x_i - x_j) x F
+  kTorqueArmRow = 23,     // out: (a_i - h) n x F_t; the torque on i is minus it
+  kContactFieldCount = 26
 };
 
 // Evaluates contacts [0, count) of `values` (field f of contact q at values[f * stride + q]).
@@ -90,9 +90,11 @@ class ContactBatch {
       const double* v = values + field * stride + q;
       return {v[0], v[stride], v[2 * stride]};
     }
+    double scalar(std::size_t field, std::size_t q) const { return values[field * stride + q]; }
   };
   Columns columns() const { return {values_.data(), stride_}; }
   Vec3 get(std::size_t field, std::size_t q) const { return columns().get(field, q); }
+  double scalar(std::size_t field, std::size_t q) const { return columns().scalar(field, q); }
 
  private:
   void set(std::size_t field, std::size_t q, const Vec3& value) {

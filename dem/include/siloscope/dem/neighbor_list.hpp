@@ -27,11 +27,12 @@ struct PairList {
   std::vector<std::uint32_t> row_start;  // size N + 1
   std::vector<std::uint32_t> partner;
   std::vector<Vec3> shear;        // Delta s_t of i relative to j; zero when not in contact
-  // What the last evaluation left for the gather, side by side so that j reads one cache line:
-  // the force on i (on j: minus it) and the torque on j, minus -(a_j - h) n x F_t, h = delta/2.
-  struct Output {
+  // What the last evaluation left for the gather, half a cache line each: the force F on i (on
+  // j: minus it) and the lever (a_j - h)/r, h = delta/2, that gives the torque on j as
+  // -(a_j - h) n x F_t = -lever (x_i - x_j) x F (n x F = n x F_t), from positions j has anyway.
+  struct alignas(32) Output {
     Vec3 force = Vec3::Zero();
-    Vec3 torque_on_partner = Vec3::Zero();
+    double partner_lever = 0.0;
   };
   std::vector<Output> output;
   // 1 while the pair touched at the last evaluation; 0 means its shear and output are all zero
@@ -40,6 +41,7 @@ struct PairList {
   // The same pairs seen from j: for each particle the indices of pairs where it is the partner.
   std::vector<std::uint32_t> incoming_start;
   std::vector<std::uint32_t> incoming_pair;
+  std::vector<std::uint32_t> incoming_row;  // the row i of each incoming pair
 
   std::size_t pair_count() const { return partner.size(); }
 };
