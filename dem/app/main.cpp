@@ -16,6 +16,7 @@
 #include "siloscope/dem/analysis.hpp"
 #include "siloscope/dem/progress.hpp"
 #include "siloscope/dem/protocol.hpp"
+#include "siloscope/dem/version.hpp"
 #include "siloscope/dem/run_file.hpp"
 #include "siloscope/dem/scenario.hpp"
 
@@ -186,7 +187,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*show_cmd) {
-      std::cout << load(scenario, sets).to_toml();
+      std::cout << "# dem " << kVersion << ", results revision " << kResultsRevision << "\n"
+                << load(scenario, sets).to_toml();
       return 0;
     }
   } catch (const std::exception& e) {

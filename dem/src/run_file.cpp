@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "siloscope/dem/hdf5_file.hpp"
+#include "siloscope/dem/version.hpp"
 
 namespace siloscope::dem {
 namespace fs = std::filesystem;
@@ -206,7 +207,8 @@ void write_run_file(const std::string& path, const Protocol& protocol, bool over
     f.attribute("/h5md", "version", std::vector<std::int64_t>{1, 1});
     f.attribute("/h5md/author", "name", std::string("Siloscope user"));
     f.attribute("/h5md/creator", "name", std::string("siloscope dem"));
-    f.attribute("/h5md/creator", "version", std::string("0.1.0"));
+    f.attribute("/h5md/creator", "version", std::string(kVersion));
+    f.attribute("/h5md/creator", "results_revision", std::vector<std::int64_t>{kResultsRevision});
 
     const Scenario& sc = protocol.scenario();
     f.make_group("/parameters");

@@ -190,7 +190,7 @@ void Simulation::compute_forces(double closing_kick) {
   };
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
   // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
-  // row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
+  // row order. 16 rows keep a batch (~40 contacts, 26 fields) in L1.
   constexpr std::size_t kRows = kRowsPerBlock;
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const auto team = static_cast<std::size_t>(omp_get_max_threads());

@@ -71,6 +71,20 @@ TEST_F(Cache, ChangedParameterStartsExactlyTheChangedCases) {
   EXPECT_EQ(runs(), 14u);
 }
 
+TEST_F(Cache, AnotherResultsRevisionOfDemStartsEveryCaseAgain) {
+  ASSERT_EQ(sweep(), 4u);
+  // The same dem, except that `dem show` reports another results revision: an engine whose
+  // results differ must not be served the cases of this one.
+  const fs::path revised = dir_ / "revised-dem";
+  std::ofstream(revised) << "#!/bin/sh\nif [ \"$1\" = show ]; then '" << dem_.string()
+                         << "' \"$@\" | sed 's/results revision [0-9]*/results revision 999/'; else exec '"
+                         << dem_.string() << "' \"$@\"; fi\n";
+  fs::permissions(revised, fs::perms::owner_all);
+  const sc::CaseCache cache(dir_ / "results", revised.string(), base_);
+  EXPECT_EQ(sc::run_sweep(cache, options_, {2, false, "runs"}).started, 4u);
+  EXPECT_EQ(runs(), 8u);
+}
+
 TEST_F(Cache, InterruptedSweepResumes) {
   ASSERT_EQ(sweep(), 4u);
   std::size_t removed = 0;

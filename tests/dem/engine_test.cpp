@@ -175,8 +175,13 @@ TEST(Engine, ReleasedPairResultsComeBackWithTheSameBits) {
   EXPECT_THROW(released.for_each_pair_contact([](const PairContactView&) {}), std::logic_error);
   kept.run(2000);
   released.run(2000);
-  const auto a = by_id(kept), b = by_id(released);
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+  const Particles &a = kept.particles(), &b = released.particles();  // the same order: same sorts
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.id[i], b.id[i]) << i;
+    ASSERT_EQ(a.position[i], b.position[i]) << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << i;
+  }
   std::size_t again = 0;
   released.for_each_pair_contact([&](const PairContactView&) { ++again; });
   EXPECT_EQ(again, [&] {
