@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <algorithm>
 #include <filesystem>
@@ -546,6 +547,56 @@ SimulationState read_final_state(const std::string& path) {
   return st;
 }
 
+namespace {
+
+// The trajectory frames a checkpoint holds, those recorded before it was written (rows by bead
+// id, NaN for a bead not yet poured), back as the protocol stored them: each frame with the
+// beads poured by then, here in id order (the writer orders rows by id anyway).
+std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& path) {
+  const std::string p = "/particles/grains";
+  std::vector<Frame> frames;
+  if (!f.exists(p + "/position/value")) return frames;  // no frames recorded
+  const std::vector<std::int64_t> steps = f.read_ints(p + "/position/step");
+  const std::vector<double> times = f.read_doubles(p + "/position/time");
+  std::vector<hsize_t> shape;
+  const std::vector<double> position = f.read_doubles(p + "/position/value", &shape);
+  if (shape.size() != 3 || shape[2] != 3 || shape[0] != steps.size() || times.size() != steps.size())
+    throw h5::Error(path + ": /particles/grains/position is not [frames, N, 3] with a step and time per frame");
+  const std::size_t count = shape[0], n = shape[1];
+  const std::vector<double> radius = f.read_doubles(p + "/radius"), mass = f.read_doubles(p + "/mass");
+  if (radius.size() != n || mass.size() != n) throw h5::Error(path + ": grain radius or mass does not match the frames");
+  frames.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    Frame& frame = frames[k];
+    frame.step = steps[k];
+    frame.time = times[k];
+    for (std::size_t id = 0; id < n; ++id) {
+      const double* x = &position[(k * n + id) * 3];
+      if (std::isnan(x[0])) continue;  // not poured yet
+      frame.particles.position.emplace_back(x[0], x[1], x[2]);
+      frame.particles.radius.push_back(radius[id]);
+      frame.particles.mass.push_back(mass[id]);
+      frame.particles.id.push_back(static_cast<std::int64_t>(id));
+    }
+  }
+  // One field at a time, so that no more than one field of every frame is held twice.
+  for (const char* name : {"velocity", "angular_velocity"}) {
+    const std::vector<double> value = f.read_doubles(p + "/" + name + "/value");
+    if (value.size() != position.size()) throw h5::Error(path + ": /particles/grains/" + name + " does not match position");
+    for (std::size_t k = 0; k < count; ++k) {
+      Particles& q = frames[k].particles;
+      std::vector<Vec3>& out = std::string(name) == "velocity" ? q.velocity : q.angular_velocity;
+      for (const std::int64_t id : q.id) {
+        const double* v = &value[(k * n + static_cast<std::size_t>(id)) * 3];
+        out.emplace_back(v[0], v[1], v[2]);
+      }
+    }
+  }
+  return frames;
+}
+
+}  // namespace
+
 Protocol resume_protocol(const std::string& checkpoint_path) {
   const RunData run = read_run_file(checkpoint_path);
   const Scenario scenario = Scenario::resolve(run.scenario_toml, checkpoint_path, {});
@@ -602,7 +653,8 @@ Protocol resume_protocol(const std::string& checkpoint_path) {
     s.floor_stress_profile = run.floor_stress_profile[k];
     samples.push_back(std::move(s));
   }
-  protocol.restore(state, pos, std::move(stages), std::move(samples), {}, std::move(batch_samples));
+  protocol.restore(state, pos, std::move(stages), std::move(samples),
+                   read_recorded_frames(f, checkpoint_path), std::move(batch_samples));
   return protocol;
 }
 

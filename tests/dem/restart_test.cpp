@@ -30,11 +30,13 @@ std::string temp_path(const std::string& name) {
 }  // namespace
 
 TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
-  Protocol whole(tiny());
+  // With frames, so that the trajectory recorded before each interruption has to survive too.
+  const Scenario scenario = tiny({"output.frame_interval=0.5"});
+  Protocol whole(scenario);
   whole.run();
 
   const std::string checkpoint = temp_path("checkpoint");
-  Protocol first(tiny());
+  Protocol first(scenario);
   first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
   // Stop twice in different stages: while pouring, then during the wall motion.
   first.set_stop_time(4.0);
@@ -58,6 +60,25 @@ TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
   ASSERT_EQ(whole.samples().size(), third.samples().size());
   EXPECT_EQ(whole.samples().back().apparent_mass, third.samples().back().apparent_mass);
   EXPECT_EQ(whole.simulation().step_index(), third.simulation().step_index());
+
+  const std::vector<FrameView> frames = whole.frames(), resumed = third.frames();
+  ASSERT_GT(frames.size(), 10u);
+  ASSERT_EQ(frames.size(), resumed.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    ASSERT_EQ(frames[k].step, resumed[k].step) << "frame " << k;
+    ASSERT_EQ(frames[k].time, resumed[k].time) << "frame " << k;
+    const Particles &x = *frames[k].particles, &y = *resumed[k].particles;
+    ASSERT_EQ(x.size(), y.size()) << "frame " << k;
+    std::vector<std::size_t> row_of_id(x.size());
+    for (std::size_t i = 0; i < y.size(); ++i) row_of_id.at(static_cast<std::size_t>(y.id[i])) = i;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const std::size_t j = row_of_id.at(static_cast<std::size_t>(x.id[i]));
+      ASSERT_EQ(x.position[i], y.position[j]) << "frame " << k << " bead " << x.id[i];
+      ASSERT_EQ(x.velocity[i], y.velocity[j]) << "frame " << k << " bead " << x.id[i];
+      ASSERT_EQ(x.angular_velocity[i], y.angular_velocity[j]) << "frame " << k << " bead " << x.id[i];
+      ASSERT_EQ(x.radius[i], y.radius[j]) << "frame " << k << " bead " << x.id[i];
+    }
+  }
 }
 
 TEST(RunFile, TrajectoryEndsWithTheFinalState) {
