@@ -45,6 +45,12 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
               sc.dt, sc.contact_time(), sc.contact_time() / sc.dt);
   std::printf("dem: contact kernel %s (SILOSCOPE_KERNEL; every choice gives the same result)\n",
               std::string(kernel_isa_name(protocol.simulation().kernel_isa())).c_str());
+  if (sc.frame_interval > 0) {
+    // Frames stay in memory until the run file is written (positions, velocities, spins,
+    // radius, mass, id: 96 bytes a bead); say so before a long trajectory fills the machine.
+    std::printf("dem: a trajectory frame every %g tau; each holds %.3g MB in memory until the run ends\n",
+                sc.frame_interval, 96.0 * static_cast<double>(sc.particle_count) / 1e6);
+  }
   std::fflush(stdout);
 
   const std::string checkpoint = checkpoint_path_for(out);
