@@ -7,6 +7,7 @@ add_library(siloscope_dem
   src/protocol.cpp
   src/hdf5_file.cpp
   src/run_file.cpp
+  src/frame_spool.cpp
   src/progress.cpp
   src/analysis.cpp
   src/contact_batch.cpp

@@ -15,6 +15,7 @@
 
 #include "siloscope/dem/analysis.hpp"
 #include "siloscope/dem/progress.hpp"
+#include "siloscope/dem/frame_spool.hpp"
 #include "siloscope/dem/protocol.hpp"
 #include "siloscope/dem/version.hpp"
 #include "siloscope/dem/run_file.hpp"
@@ -45,11 +46,12 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
               sc.dt, sc.contact_time(), sc.contact_time() / sc.dt);
   std::printf("dem: contact kernel %s (SILOSCOPE_KERNEL; every choice gives the same result)\n",
               std::string(kernel_isa_name(protocol.simulation().kernel_isa())).c_str());
+  const std::string spool = frame_spool_path_for(out);
   if (sc.frame_interval > 0) {
-    // Frames stay in memory until the run file is written (positions, velocities, spins,
-    // radius, mass, id: 96 bytes a bead); say so before a long trajectory fills the machine.
-    std::printf("dem: a trajectory frame every %g tau; each holds %.3g MB in memory until the run ends\n",
-                sc.frame_interval, 96.0 * static_cast<double>(sc.particle_count) / 1e6);
+    // Frames go to the spool as they are recorded (positions, velocities, spins, radius, mass,
+    // id: 96 bytes a bead), not into memory; the run file copies them in at the end.
+    std::printf("dem: a trajectory frame every %g tau (%.3g MB each), spooled to %s until the run ends\n",
+                sc.frame_interval, 96.0 * static_cast<double>(sc.particle_count) / 1e6, spool.c_str());
   }
   std::fflush(stdout);
 
@@ -93,6 +95,7 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
   write_run_file(out, protocol, force);
   write_sidecars(out, protocol, force);
   std::filesystem::remove(checkpoint);
+  std::filesystem::remove(spool);
 
   const Simulation& sim = protocol.simulation();
   for (const StageRecord& s : protocol.stages())
@@ -119,6 +122,7 @@ int run(const std::string& path, const std::vector<std::string>& sets, const std
   check_output_path(sidecar_path(out, ".xdmf"), force);
   check_output_path(sidecar_path(out, ".dump"), force);
   Protocol protocol(sc);
+  if (sc.frame_interval > 0) protocol.set_frame_store(FrameSpool::create(frame_spool_path_for(out)));
   return execute(protocol, path.empty() ? "embedded default" : path, out, force, stop_at);
 }
 
@@ -132,6 +136,8 @@ int resume(const std::string& out, int threads, double stop_at) {
     throw ScenarioError("no checkpoint " + checkpoint + " to resume " + out + " from");
   }
   Protocol protocol = resume_protocol(checkpoint);
+  if (const std::int64_t frames = spooled_frame_count(checkpoint); frames >= 0)
+    protocol.set_frame_store(FrameSpool::reopen(frame_spool_path_for(out), static_cast<std::size_t>(frames)));
   const int team = threads > 0 ? threads : protocol.scenario().threads;
   if (team > 0) omp_set_num_threads(team);
   return execute(protocol, "resumed " + checkpoint, out, true, stop_at);

@@ -57,6 +57,18 @@ File File::open_read(const std::string& path) {
               path);
 }
 
+File File::open_write(const std::string& path) {
+  return File(Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), close_file,
+                     "opening '" + path + "' for writing (missing, or not an HDF5 file)"),
+              path);
+}
+
+void File::remove(const std::string& object) {
+  check(H5Ldelete(id(), object.c_str(), H5P_DEFAULT), "removing " + object);
+}
+
+void File::flush() const { check(H5Fflush(id(), H5F_SCOPE_LOCAL), "flushing " + path_); }
+
 bool File::exists(const std::string& object) const {
   // Walk the path so a missing parent is "no", not an error.
   std::size_t pos = 0;

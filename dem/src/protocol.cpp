@@ -53,7 +53,7 @@ void Protocol::restore(const SimulationState& state, const ProtocolPosition& pos
   pourer_.restore(position.inserted, position.rng_state);
   stages_ = std::move(stages);
   samples_ = std::move(samples);
-  frames_ = std::move(frames);
+  for (const Frame& f : frames) frames_->append(f.step, f.time, f.particles);
 }
 
 double Protocol::mean_kinetic_energy() const {
@@ -124,7 +124,7 @@ bool Protocol::advance_to(std::int64_t end_step, const std::string& stage,
     sim_.step();
     const std::int64_t step = sim_.step_index();
     if (step % sample_every == 0) sample();
-    if (frame_every && step % frame_every == 0) frames_.push_back(Frame::of(step, sim_.time(), sim_.particles()));
+    if (frame_every && step % frame_every == 0) frames_->append(step, sim_.time(), sim_.particles());
     if ((step - position_.stage_start_step) % check != 0) continue;
     if (progress) {
       std::ostringstream status;
@@ -224,14 +224,19 @@ void Protocol::run(const ProgressCallback& progress) {
 }
 
 std::vector<FrameView> Protocol::frames() const {
+  const std::vector<FrameStore::Entry>& stored = frames_->entries();
   std::vector<FrameView> views;
-  views.reserve(frames_.size() + 1);
-  for (const Frame& f : frames_) views.push_back({f.step, f.time, &f.particles});
+  views.reserve(stored.size() + 1);
+  for (std::size_t k = 0; k < stored.size(); ++k) views.push_back({stored[k].step, stored[k].time, stored[k].beads, k});
   // The final state, if the run has ended here and no stored frame holds it already.
   if (final_frame_step_ >= 0 && final_frame_step_ == sim_.step_index() &&
-      (frames_.empty() || frames_.back().step != final_frame_step_))
-    views.push_back({sim_.step_index(), sim_.time(), &sim_.particles()});
+      (stored.empty() || stored.back().step != final_frame_step_))
+    views.push_back({sim_.step_index(), sim_.time(), sim_.particles().size(), FrameView::kLive});
   return views;
+}
+
+const Particles& Protocol::frame_particles(const FrameView& view, Particles& scratch) const {
+  return view.stored == FrameView::kLive ? sim_.particles() : frames_->load(view.stored, scratch);
 }
 
 }  // namespace siloscope::dem

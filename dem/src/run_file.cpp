@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -61,14 +62,23 @@ void profile_series(h5::File& f, const std::string& name, const std::vector<Samp
   write_series(f, "/observables/" + name, samples, v, {slabs}, unit);
 }
 
-void write_frames(h5::File& f, const std::vector<FrameView>& frames) {
+void write_frames(h5::File& f, const Protocol& protocol) {
+  const std::vector<FrameView> frames = protocol.frames();
   if (frames.empty()) return;
   const hsize_t count = frames.size();
-  const hsize_t n = frames.back().particles->size();
+  const hsize_t n = frames.back().beads;
   std::vector<std::int64_t> steps;
   std::vector<double> times;
   for (const FrameView& fr : frames) steps.push_back(fr.step), times.push_back(fr.time);
-  // Frames are written in id order so a bead keeps its row whatever the internal sorting.
+  const std::string g = "/particles/grains/";
+  const std::array<const char*, 3> fields = {"position", "velocity", "angular_velocity"};
+  for (const char* name : fields) {
+    f.write(g + name + "/step", steps, {count});
+    f.write(g + name + "/time", times, {count});
+    f.create(g + name + "/value", {count, n, 3}, false);
+  }
+  // Frames are written in id order so a bead keeps its row whatever the internal sorting; one
+  // frame at a time (a spooled frame is loaded into `scratch`, then its rows written).
   constexpr std::uint32_t kNotPoured = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> index_of_id;
   auto order_by_id = [&](const Particles& p) {
@@ -76,40 +86,33 @@ void write_frames(h5::File& f, const std::vector<FrameView>& frames) {
     for (std::size_t i = 0; i < p.size(); ++i)
       if (static_cast<hsize_t>(p.id[i]) < n) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
   };
-  auto vectors = [&](const std::string& name, auto field) {
-    const std::string g = "/particles/grains/" + name;
-    f.write(g + "/step", steps, {count});
-    f.write(g + "/time", times, {count});
-    f.create(g + "/value", {count, n, 3}, false);
-    for (hsize_t k = 0; k < count; ++k) {
-      const Particles& p = *frames[k].particles;
-      order_by_id(p);
-      const std::vector<Vec3>& values = field(p);
-      h5::SlabWriter<double> rows(f, g + "/value", n, 3, k);
+  Particles scratch;
+  for (hsize_t k = 0; k < count; ++k) {
+    const Particles& p = protocol.frame_particles(frames[k], scratch);
+    order_by_id(p);
+    const std::array<const std::vector<Vec3>*, 3> values = {&p.position, &p.velocity, &p.angular_velocity};
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      h5::SlabWriter<double> rows(f, g + fields[c] + "/value", n, 3, k);
       for (hsize_t id = 0; id < n; ++id) {
-        const Vec3 x = index_of_id[id] == kNotPoured ? Vec3::Constant(NAN) : values[index_of_id[id]];
+        const Vec3 x = index_of_id[id] == kNotPoured ? Vec3::Constant(NAN) : (*values[c])[index_of_id[id]];
         rows.push({x.x(), x.y(), x.z()});
       }
       rows.finish();
     }
-  };
-  vectors("position", [](const Particles& p) -> const std::vector<Vec3>& { return p.position; });
-  vectors("velocity", [](const Particles& p) -> const std::vector<Vec3>& { return p.velocity; });
-  vectors("angular_velocity",
-          [](const Particles& p) -> const std::vector<Vec3>& { return p.angular_velocity; });
-  const Particles& last = *frames.back().particles;
-  order_by_id(last);
-  h5::SlabWriter<double> radius(f, "/particles/grains/radius", n, 1), mass(f, "/particles/grains/mass", n, 1);
-  h5::SlabWriter<std::int64_t> id(f, "/particles/grains/id", n, 1);
-  for (hsize_t k = 0; k < n; ++k) {
-    const std::uint32_t i = index_of_id[k];
-    radius.push({i == kNotPoured ? 0.0 : last.radius[i]});
-    mass.push({i == kNotPoured ? 0.0 : last.mass[i]});
-    id.push({static_cast<std::int64_t>(k)});
+    if (k + 1 < count) continue;
+    // Radius, mass and id per bead from the last frame (index_of_id is its order).
+    h5::SlabWriter<double> radius(f, g + "radius", n, 1), mass(f, g + "mass", n, 1);
+    h5::SlabWriter<std::int64_t> id(f, g + "id", n, 1);
+    for (hsize_t b = 0; b < n; ++b) {
+      const std::uint32_t i = index_of_id[b];
+      radius.push({i == kNotPoured ? 0.0 : p.radius[i]});
+      mass.push({i == kNotPoured ? 0.0 : p.mass[i]});
+      id.push({static_cast<std::int64_t>(b)});
+    }
+    radius.finish();
+    mass.finish();
+    id.finish();
   }
-  radius.finish();
-  mass.finish();
-  id.finish();
   f.make_group("/particles/grains/box");
   f.attribute("/particles/grains/box", "dimension", std::vector<std::int64_t>{3});
   f.attribute("/particles/grains/box", "boundary", std::vector<std::string>{"none", "none", "none"});
@@ -130,6 +133,11 @@ void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>
 }
 
 // The full restart state, in the engine's internal order (bit-identical continuation).
+// True while a run's frames live in a spool file (FrameSpool), not in what is being written.
+bool frames_spooled(const Protocol& protocol) {
+  return protocol.frame_store().persistent() && !protocol.finished();
+}
+
 void write_checkpoint(h5::File& f, const Protocol& protocol) {
   // Written from the engine's own arrays, not from a state() copy: the end of a run is its
   // memory peak otherwise.
@@ -138,6 +146,11 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   const std::string g = "/checkpoint";
   f.make_group(g);
   f.attribute(g, "complete", protocol.finished() ? 1.0 : 0.0);
+  if (frames_spooled(protocol)) {
+    protocol.frame_store().flush();  // the spool holds at least what the checkpoint counts
+    f.attribute(g, "spooled_frames",
+                std::vector<std::int64_t>{static_cast<std::int64_t>(protocol.frame_store().entries().size())});
+  }
   f.attribute(g, "time", sim.time());
   f.attribute(g, "step", std::vector<std::int64_t>{sim.step_index()});
   f.attribute(g, "rebuilds", std::vector<std::int64_t>{sim.rebuild_count()});
@@ -301,7 +314,9 @@ void write_run_file(const std::string& path, const Protocol& protocol, bool over
       f.write("/observables/batch_filling/step", steps, {steps.size()});
       f.attribute("/observables/batch_filling/apparent_mass", "unit", std::string("m"));
     }
-    write_frames(f, protocol.frames());
+    // A checkpoint of a run whose frames are spooled to a file of their own records only how
+    // many there are (write_checkpoint; the resume reopens the spool); any other file holds them.
+    if (!frames_spooled(protocol)) write_frames(f, protocol);
     write_checkpoint(f, protocol);
   } catch (...) {
     std::remove(temporary.c_str());
@@ -337,7 +352,7 @@ void write_atomically(const std::string& path, bool overwrite, const std::functi
 void write_sidecars(const std::string& run_path, const Protocol& protocol, bool overwrite) {
   const std::vector<FrameView> frames = protocol.frames();
   if (frames.empty()) return;
-  const std::size_t n = frames.back().particles->size();
+  const std::size_t n = frames.back().beads;
   const std::string h5_name = fs::path(run_path).filename().string();
   write_atomically(sidecar_path(run_path, ".xdmf"), overwrite, [&](std::ostream& out) {
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
@@ -366,8 +381,9 @@ void write_sidecars(const std::string& run_path, const Protocol& protocol, bool 
   const double radius = protocol.scenario().silo_radius;
   write_atomically(sidecar_path(run_path, ".dump"), overwrite, [&](std::ostream& out) {
     out.precision(10);
+    Particles scratch;
     for (const FrameView& fr : frames) {
-      const Particles& p = *fr.particles;
+      const Particles& p = protocol.frame_particles(fr, scratch);
       double top = 0.0;
       for (const Vec3& x : p.position) top = std::max(top, x.z());
       out << "ITEM: TIMESTEP\n" << fr.step << "\nITEM: NUMBER OF ATOMS\n" << p.size()
@@ -596,6 +612,12 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
 }
 
 }  // namespace
+
+std::int64_t spooled_frame_count(const std::string& checkpoint_path) {
+  const h5::File f = h5::File::open_read(checkpoint_path);
+  if (!f.exists("/checkpoint") || !f.has_attribute("/checkpoint", "spooled_frames")) return -1;
+  return f.read_ints_attribute("/checkpoint", "spooled_frames").at(0);
+}
 
 Protocol resume_protocol(const std::string& checkpoint_path) {
   const RunData run = read_run_file(checkpoint_path);

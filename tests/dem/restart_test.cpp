@@ -4,9 +4,11 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "siloscope/dem/frame_spool.hpp"
 #include "siloscope/dem/hdf5_file.hpp"
 #include "siloscope/dem/run_file.hpp"
 
@@ -25,6 +27,30 @@ Scenario tiny(const std::vector<std::string>& extra = {}) {
 
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("siloscope_" + name + "_" + std::to_string(::getpid()) + ".h5")).string();
+}
+
+// Every frame of `b` is the frame of `a`: step, time and each bead (matched by id).
+void expect_same_frames(const Protocol& a, const Protocol& b) {
+  const std::vector<FrameView> frames = a.frames(), other = b.frames();
+  ASSERT_GT(frames.size(), 10u);
+  ASSERT_EQ(frames.size(), other.size());
+  Particles scratch_a, scratch_b;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    ASSERT_EQ(frames[k].step, other[k].step) << "frame " << k;
+    ASSERT_EQ(frames[k].time, other[k].time) << "frame " << k;
+    const Particles& x = a.frame_particles(frames[k], scratch_a);
+    const Particles& y = b.frame_particles(other[k], scratch_b);
+    ASSERT_EQ(x.size(), y.size()) << "frame " << k;
+    std::vector<std::size_t> row_of_id(x.size());
+    for (std::size_t i = 0; i < y.size(); ++i) row_of_id.at(static_cast<std::size_t>(y.id[i])) = i;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const std::size_t j = row_of_id.at(static_cast<std::size_t>(x.id[i]));
+      ASSERT_EQ(x.position[i], y.position[j]) << "frame " << k << " bead " << x.id[i];
+      ASSERT_EQ(x.velocity[i], y.velocity[j]) << "frame " << k << " bead " << x.id[i];
+      ASSERT_EQ(x.angular_velocity[i], y.angular_velocity[j]) << "frame " << k << " bead " << x.id[i];
+      ASSERT_EQ(x.radius[i], y.radius[j]) << "frame " << k << " bead " << x.id[i];
+    }
+  }
 }
 
 }  // namespace
@@ -61,24 +87,95 @@ TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
   EXPECT_EQ(whole.samples().back().apparent_mass, third.samples().back().apparent_mass);
   EXPECT_EQ(whole.simulation().step_index(), third.simulation().step_index());
 
-  const std::vector<FrameView> frames = whole.frames(), resumed = third.frames();
-  ASSERT_GT(frames.size(), 10u);
-  ASSERT_EQ(frames.size(), resumed.size());
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    ASSERT_EQ(frames[k].step, resumed[k].step) << "frame " << k;
-    ASSERT_EQ(frames[k].time, resumed[k].time) << "frame " << k;
-    const Particles &x = *frames[k].particles, &y = *resumed[k].particles;
-    ASSERT_EQ(x.size(), y.size()) << "frame " << k;
-    std::vector<std::size_t> row_of_id(x.size());
-    for (std::size_t i = 0; i < y.size(); ++i) row_of_id.at(static_cast<std::size_t>(y.id[i])) = i;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const std::size_t j = row_of_id.at(static_cast<std::size_t>(x.id[i]));
-      ASSERT_EQ(x.position[i], y.position[j]) << "frame " << k << " bead " << x.id[i];
-      ASSERT_EQ(x.velocity[i], y.velocity[j]) << "frame " << k << " bead " << x.id[i];
-      ASSERT_EQ(x.angular_velocity[i], y.angular_velocity[j]) << "frame " << k << " bead " << x.id[i];
-      ASSERT_EQ(x.radius[i], y.radius[j]) << "frame " << k << " bead " << x.id[i];
-    }
+  expect_same_frames(whole, third);
+}
+
+TEST(Restart, ResumedRunWithSpooledFramesIsBitIdentical) {
+  // As dem does it: frames spooled to a file, the checkpoint counting them; the first run goes
+  // on past its checkpoint before it "dies", so the spool holds frames the resume must drop.
+  const Scenario scenario = tiny({"output.frame_interval=0.5"});
+  Protocol whole(scenario);
+  whole.run();
+
+  const std::string checkpoint = temp_path("spooled_checkpoint"), spool = temp_path("spool");
+  std::int64_t counted = -1;
+  {
+    Protocol first(scenario);
+    first.set_frame_store(FrameSpool::create(spool));
+    first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 3.0);
+    first.set_stop_time(whole.stages().at(1).end_time + 0.5);
+    EXPECT_THROW(first.run(), Interrupted);  // checkpoints at t = 3, 6, ... and at the stop
+    counted = spooled_frame_count(checkpoint);
+    ASSERT_GT(counted, 5);
+    ASSERT_EQ(static_cast<std::size_t>(counted), first.frame_store().entries().size());
+    first.frame_store().flush();
   }
+  {
+    // Two more frames after the checkpoint, as if the process had run on and been killed.
+    const auto extra = FrameSpool::reopen(spool, static_cast<std::size_t>(counted));
+    extra->append(999999, 99.9, whole.simulation().particles());
+    extra->append(999998, 99.8, whole.simulation().particles());
+  }
+  Protocol second = resume_protocol(checkpoint);
+  EXPECT_TRUE(second.frames().empty());  // the checkpoint holds none itself
+  second.set_frame_store(FrameSpool::reopen(spool, static_cast<std::size_t>(counted)));
+  EXPECT_EQ(second.frame_store().entries().size(), static_cast<std::size_t>(counted));
+  second.run();
+  EXPECT_TRUE(second.frame_store().persistent());
+  expect_same_frames(whole, second);
+
+  // The run file copies them in from the spool: the same trajectory as from memory.
+  const std::string from_memory = temp_path("traj_memory"), from_spool = temp_path("traj_spool");
+  write_run_file(from_memory, whole, true);
+  write_run_file(from_spool, second, true);
+  for (const char* name : {"position", "velocity", "angular_velocity"}) {
+    const std::string dataset = std::string("/particles/grains/") + name + "/value";
+    const std::vector<double> a = h5::File::open_read(from_memory).read_doubles(dataset),
+                              b = h5::File::open_read(from_spool).read_doubles(dataset);
+    ASSERT_EQ(a.size(), b.size()) << name;
+    std::size_t unpoured = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      unpoured += std::isnan(a[i]);
+      ASSERT_TRUE(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i]))) << name << " element " << i;
+    }
+    EXPECT_GT(unpoured, 0u) << name;  // the early frames have rows for beads not yet poured
+  }
+  for (const std::string& path : {checkpoint, spool, from_memory, from_spool}) std::filesystem::remove(path);
+}
+
+TEST(FrameSpool, FramesComeBackAndAReopenKeepsTheCountedOnes) {
+  const std::string path = temp_path("spool_unit");
+  Particles p;
+  for (int i = 0; i < 3; ++i) p.add(Vec3(i, 0.5 * i, 1.0 / 3 + i), Vec3(0, 0, -i), 0.5 + 0.01 * i, 1.0 + i, 7 - i);
+  {
+    auto spool = FrameSpool::create(path);
+    spool->append(10, 1.0, p);
+    p.add(Vec3(9, 9, 9), Vec3(1, 2, 3), 0.5, 1.0, 42);
+    p.angular_velocity.back() = Vec3(-1, 0.25, 3);
+    spool->append(20, 2.0, p);
+    spool->append(30, 3.0, p);
+    Particles scratch;
+    const Particles& back = spool->load(1, scratch);
+    EXPECT_EQ(back.position, p.position);
+    EXPECT_EQ(back.velocity, p.velocity);
+    EXPECT_EQ(back.angular_velocity, p.angular_velocity);
+    EXPECT_EQ(back.radius, p.radius);
+    EXPECT_EQ(back.mass, p.mass);
+    EXPECT_EQ(back.id, p.id);
+    EXPECT_EQ(spool->load(0, scratch).size(), 3u);
+  }
+  auto reopened = FrameSpool::reopen(path, 2);
+  ASSERT_EQ(reopened->entries().size(), 2u);
+  EXPECT_EQ(reopened->entries()[1].step, 20);
+  EXPECT_EQ(reopened->entries()[1].time, 2.0);
+  EXPECT_EQ(reopened->entries()[1].beads, 4u);
+  reopened->append(40, 4.0, p);
+  ASSERT_EQ(reopened->entries().size(), 3u);
+  Particles scratch;
+  EXPECT_EQ(reopened->load(2, scratch).id, p.id);
+  reopened.reset();
+  EXPECT_THROW(FrameSpool::reopen(path, 5), h5::Error);  // the checkpoint counts more than it holds
+  std::filesystem::remove(path);
 }
 
 TEST(RunFile, TrajectoryEndsWithTheFinalState) {

@@ -43,11 +43,14 @@ class File {
  public:
   static File create(const std::string& path);  // truncates: callers write to a temporary name
   static File open_read(const std::string& path);
+  static File open_write(const std::string& path);  // an existing file, to add to
   const std::string& path() const { return path_; }
   hid_t id() const { return handle_.get(); }
 
   void make_group(const std::string& group);  // creates missing parents too
   bool exists(const std::string& object) const;
+  void remove(const std::string& object);  // unlinks a group or dataset (its space is not reclaimed)
+  void flush() const;                      // everything written so far, onto the disk
 
   // Spans, so that arrays of Eigen 3-vectors (three contiguous doubles each) go out uncopied.
   void write(const std::string& dataset, std::span<const double> values,

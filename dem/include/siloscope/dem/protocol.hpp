@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,11 +60,50 @@ struct Frame {
   }
 };
 
-// A frame to write: a stored Frame's particles, or the simulation's own.
+// A frame to write: one of the store's (Protocol::frame_particles loads it) or the final state,
+// read in place from the simulation.
 struct FrameView {
+  static constexpr std::size_t kLive = static_cast<std::size_t>(-1);
   std::int64_t step;
   double time;
-  const Particles* particles;
+  std::size_t beads;
+  std::size_t stored;  // index into the frame store; kLive for the final state
+};
+
+// Where a run's recorded trajectory frames go. In memory unless the protocol is given another
+// store: `dem` spools them to a file beside the run (FrameSpool), so that a long trajectory of a
+// large column costs disk space, not memory.
+class FrameStore {
+ public:
+  struct Entry {
+    std::int64_t step;
+    double time;
+    std::size_t beads;
+  };
+  virtual ~FrameStore() = default;
+  virtual void append(std::int64_t step, double time, const Particles& particles) = 0;
+  virtual const std::vector<Entry>& entries() const = 0;
+  // Frame k's beads (positions, velocities, spins, radii, masses, ids), loaded into `scratch`
+  // unless the store holds them in memory.
+  virtual const Particles& load(std::size_t k, Particles& scratch) const = 0;
+  // True if the frames outlive the process: a checkpoint then records how many there are, not
+  // the frames themselves.
+  virtual bool persistent() const { return false; }
+  virtual void flush() const {}
+};
+
+class MemoryFrameStore final : public FrameStore {
+ public:
+  void append(std::int64_t step, double time, const Particles& particles) override {
+    frames_.push_back(Frame::of(step, time, particles));
+    entries_.push_back({step, time, particles.size()});
+  }
+  const std::vector<Entry>& entries() const override { return entries_; }
+  const Particles& load(std::size_t k, Particles&) const override { return frames_.at(k).particles; }
+
+ private:
+  std::vector<Frame> frames_;
+  std::vector<Entry> entries_;
 };
 
 // Reports progress: stage name, fraction done (negative when unknown), a status text.
@@ -112,6 +152,11 @@ class Protocol {
   // The trajectory as the writers see it: the stored frames, then, once a run has ended, the
   // final state read in place from the simulation (no copy: the end of a run is its memory peak).
   std::vector<FrameView> frames() const;
+  const Particles& frame_particles(const FrameView& view, Particles& scratch) const;
+  // Frames go to `store` from now on (before the first is recorded, or on resume with a store
+  // that holds the frames recorded so far).
+  void set_frame_store(std::unique_ptr<FrameStore> store) { frames_ = std::move(store); }
+  const FrameStore& frame_store() const { return *frames_; }
   const SlabGrid& slabs() const { return slabs_; }
   // Batch filling: the sample index recorded after each batch settled.
   const std::vector<std::size_t>& batch_samples() const { return batch_samples_; }
@@ -141,7 +186,7 @@ class Protocol {
   ProtocolPosition position_;
   std::vector<StageRecord> stages_;
   std::vector<Sample> samples_;
-  std::vector<Frame> frames_;
+  std::unique_ptr<FrameStore> frames_ = std::make_unique<MemoryFrameStore>();
   std::int64_t final_frame_step_ = -1;  // the step run() ended at: frames() adds it, live
   std::vector<std::size_t> batch_samples_;
   std::function<void(const Protocol&)> checkpoint_writer_;

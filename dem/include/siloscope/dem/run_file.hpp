@@ -54,10 +54,16 @@ RunData read_run_file(const std::string& path);
 // interrupted run stopped).
 SimulationState read_final_state(const std::string& path);
 
-// Rebuilds a protocol from a checkpoint (scenario, state, protocol position, samples so far).
+// Rebuilds a protocol from a checkpoint (scenario, state, protocol position, samples so far, and
+// the trajectory frames unless they were spooled: see spooled_frame_count).
 Protocol resume_protocol(const std::string& checkpoint_path);
+// How many frames the spool held when the checkpoint was written; -1 if the checkpoint holds
+// its frames itself.
+std::int64_t spooled_frame_count(const std::string& checkpoint_path);
 
-// Where a run writing `out` keeps its checkpoint while it is not finished.
+// Where a run writing `out` keeps its checkpoint, and its spooled frames, while it is not
+// finished.
 inline std::string checkpoint_path_for(const std::string& out) { return out + ".checkpoint"; }
+inline std::string frame_spool_path_for(const std::string& out) { return out + ".frames"; }
 
 }  // namespace siloscope::dem
