@@ -154,11 +154,15 @@ std::size_t CaseCache::ensure(const std::vector<Case>& cases, const RunnerOption
   std::set<std::string> seen;
   for (const Case& c : cases) {
     if (c.done() || !seen.insert(c.key).second) continue;
-    jobs.push_back({c.label,
-                    {dem_, "run", c.scenario_path().string(), "--out", c.run_path().string(),
-                     "--threads", "1"},
-                    c.log_path().string(),
-                    c.dir.string()});
+    // A case whose run was interrupted (a sweep stopped with Ctrl-C) has dem's checkpoint
+    // beside its run file: it is continued, not started again (dem refuses to start afresh over
+    // a run that can still be resumed).
+    const bool interrupted = fs::exists(c.run_path().string() + ".checkpoint");
+    std::vector<std::string> argv =
+        interrupted ? std::vector<std::string>{dem_, "resume", c.run_path().string(), "--threads", "1"}
+                    : std::vector<std::string>{dem_, "run", c.scenario_path().string(), "--out",
+                                               c.run_path().string(), "--threads", "1"};
+    jobs.push_back({c.label, std::move(argv), c.log_path().string(), c.dir.string()});
     owners.push_back(&c);
   }
   if (jobs.empty()) return 0;

@@ -48,10 +48,11 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
               std::string(kernel_isa_name(protocol.simulation().kernel_isa())).c_str());
   const std::string spool = frame_spool_path_for(out);
   if (sc.frame_interval > 0) {
-    // Frames go to the spool as they are recorded (positions, velocities, spins, radius, mass,
-    // id: 96 bytes a bead), not into memory; the run file copies them in at the end.
-    std::printf("dem: a trajectory frame every %g tau (%.3g MB each), spooled to %s until the run ends\n",
-                sc.frame_interval, 96.0 * static_cast<double>(sc.particle_count) / 1e6, spool.c_str());
+    // Spooled frames go to disk as they are recorded (positions, velocities, spins, radius,
+    // mass, id: 96 bytes a bead); the run file copies them in at the end.
+    std::printf("dem: a trajectory frame every %g tau (%.3g MB each), %s until the run ends\n",
+                sc.frame_interval, 96.0 * static_cast<double>(sc.particle_count) / 1e6,
+                protocol.frame_store().persistent() ? ("spooled to " + spool + "/").c_str() : "held in memory");
   }
   std::fflush(stdout);
 
@@ -95,7 +96,7 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
   write_run_file(out, protocol, force);
   write_sidecars(out, protocol, force);
   std::filesystem::remove(checkpoint);
-  std::filesystem::remove(spool);
+  std::filesystem::remove_all(spool);
 
   const Simulation& sim = protocol.simulation();
   for (const StageRecord& s : protocol.stages())
@@ -121,8 +122,18 @@ int run(const std::string& path, const std::vector<std::string>& sets, const std
   check_output_path(out, force);
   check_output_path(sidecar_path(out, ".xdmf"), force);
   check_output_path(sidecar_path(out, ".dump"), force);
+  // What an interrupted run to the same output left is not scratch while it can be resumed.
+  const std::string checkpoint = checkpoint_path_for(out), spool = frame_spool_path_for(out);
+  if (std::filesystem::exists(checkpoint) || std::filesystem::exists(spool)) {
+    if (!force)
+      throw ScenarioError("an interrupted run to " + out + " left " + checkpoint +
+                          (std::filesystem::exists(spool) ? " and " + spool + "/" : std::string()) +
+                          ": `dem resume " + out + "` continues it, --force starts afresh and removes them");
+    std::filesystem::remove(checkpoint);
+    std::filesystem::remove_all(spool);
+  }
   Protocol protocol(sc);
-  if (sc.frame_interval > 0) protocol.set_frame_store(FrameSpool::create(frame_spool_path_for(out)));
+  if (sc.frame_interval > 0) protocol.set_frame_store(FrameSpool::create(spool));
   return execute(protocol, path.empty() ? "embedded default" : path, out, force, stop_at);
 }
 
@@ -136,8 +147,8 @@ int resume(const std::string& out, int threads, double stop_at) {
     throw ScenarioError("no checkpoint " + checkpoint + " to resume " + out + " from");
   }
   Protocol protocol = resume_protocol(checkpoint);
-  if (const std::int64_t frames = spooled_frame_count(checkpoint); frames >= 0)
-    protocol.set_frame_store(FrameSpool::reopen(frame_spool_path_for(out), static_cast<std::size_t>(frames)));
+  if (const auto spooled = spooled_frames(checkpoint))
+    protocol.set_frame_store(FrameSpool::reopen(frame_spool_path_for(out), spooled->count, spooled->token));
   const int team = threads > 0 ? threads : protocol.scenario().threads;
   if (team > 0) omp_set_num_threads(team);
   return execute(protocol, "resumed " + checkpoint, out, true, stop_at);

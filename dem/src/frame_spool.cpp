@@ -1,9 +1,15 @@
 // Trajectory frames on disk during a run (see frame_spool.hpp).
 #include "siloscope/dem/frame_spool.hpp"
 
+#include <filesystem>
+#include <random>
 #include <span>
 
+#include "siloscope/dem/hdf5_file.hpp"
+
 namespace siloscope::dem {
+
+namespace fs = std::filesystem;
 
 namespace {
 std::span<const double> flat(const std::vector<Vec3>& v) {
@@ -17,71 +23,68 @@ std::vector<Vec3> vectors(const std::vector<double>& v) {
   return out;
 }
 
-// The spool is written once and read once, so HDF5's metadata cache needs no more than one
-// frame's worth; left to adapt, it grows with the frames (~30 kB each at N = 20000).
-void keep_metadata_cache_small(const h5::File& file) {
-  H5AC_cache_config_t config;
-  config.version = H5AC__CURR_CACHE_CONFIG_VERSION;
-  if (H5Fget_mdc_config(file.id(), &config) < 0) throw h5::Error("HDF5: reading the metadata cache settings of " + file.path());
-  config.set_initial_size = true;
-  config.initial_size = 256 * 1024;
-  config.min_size = 128 * 1024;
-  config.max_size = 256 * 1024;
-  config.incr_mode = H5C_incr__off;
-  config.flash_incr_mode = H5C_flash_incr__off;
-  config.decr_mode = H5C_decr__off;
-  if (H5Fset_mdc_config(file.id(), &config) < 0) throw h5::Error("HDF5: limiting the metadata cache of " + file.path());
-}
+// HDF5 has no unsigned 64-bit attribute in this wrapper: the token's bits travel as a signed one.
+std::int64_t as_stored(std::uint64_t token) { return static_cast<std::int64_t>(token); }
 }  // namespace
 
-std::unique_ptr<FrameSpool> FrameSpool::create(const std::string& path) {
-  std::unique_ptr<FrameSpool> spool(new FrameSpool(h5::File::create(path)));
-  keep_metadata_cache_small(spool->file_);
-  return spool;
+std::unique_ptr<FrameSpool> FrameSpool::create(const std::string& directory) {
+  fs::remove_all(directory);
+  fs::create_directories(directory);
+  std::random_device entropy;  // only tells spools apart; the simulation's seed is not involved
+  const std::uint64_t token = (static_cast<std::uint64_t>(entropy()) << 32) ^ entropy();
+  return std::unique_ptr<FrameSpool>(new FrameSpool(directory, token));
 }
 
-std::unique_ptr<FrameSpool> FrameSpool::reopen(const std::string& path, std::size_t count) {
-  std::unique_ptr<FrameSpool> spool(new FrameSpool(h5::File::open_write(path)));
-  keep_metadata_cache_small(spool->file_);
+std::unique_ptr<FrameSpool> FrameSpool::reopen(const std::string& directory, std::size_t count,
+                                               std::uint64_t token) {
+  std::unique_ptr<FrameSpool> spool(new FrameSpool(directory, token));
   for (std::size_t k = 0; k < count; ++k) {
-    const std::string g = group(k);
-    if (!spool->file_.exists(g + "/position"))
-      throw h5::Error(path + " holds " + std::to_string(k) + " trajectory frames, its checkpoint counts " +
-                      std::to_string(count) + ": the spool does not belong to this checkpoint");
-    std::vector<hsize_t> shape;
-    spool->file_.read_doubles(g + "/radius", &shape);
-    spool->entries_.push_back({spool->file_.read_ints_attribute(g, "step").at(0),
-                               spool->file_.read_double_attribute(g, "time"), static_cast<std::size_t>(shape.at(0))});
+    const std::string path = spool->file(k);
+    if (!fs::exists(path))
+      throw h5::Error("trajectory frame " + std::to_string(k) + " of the checkpoint's " + std::to_string(count) +
+                      " is missing from " + directory + ": the run cannot be resumed with its frames");
+    const h5::File f = h5::File::open_read(path);
+    if (f.read_ints_attribute("/", "token").at(0) != as_stored(token))
+      throw h5::Error(path + " belongs to another run than its checkpoint (the spool was replaced)");
+    spool->entries_.push_back({f.read_ints_attribute("/", "step").at(0), f.read_double_attribute("/", "time"),
+                               static_cast<std::size_t>(f.read_ints_attribute("/", "beads").at(0))});
   }
-  // Frames recorded after the checkpoint: the resumed run records them again.
-  for (std::size_t k = count; spool->file_.exists(group(k)); ++k) spool->file_.remove(group(k));
+  // Frames recorded after the checkpoint (the last one perhaps half written): the resumed run
+  // records them again.
+  for (std::size_t k = count; fs::exists(spool->file(k)); ++k) fs::remove(spool->file(k));
   return spool;
 }
 
 void FrameSpool::append(std::int64_t step, double time, const Particles& p) {
-  const std::string g = group(entries_.size());
+  const std::size_t k = entries_.size();
   const hsize_t n = p.size();
-  file_.make_group(g);
-  file_.attribute(g, "step", std::vector<std::int64_t>{step});
-  file_.attribute(g, "time", time);
-  file_.write(g + "/position", flat(p.position), {n, 3});
-  file_.write(g + "/velocity", flat(p.velocity), {n, 3});
-  file_.write(g + "/angular_velocity", flat(p.angular_velocity), {n, 3});
-  file_.write(g + "/radius", p.radius, {n});
-  file_.write(g + "/mass", p.mass, {n});
-  file_.write(g + "/id", p.id, {n});
+  // Written under a temporary name and renamed once closed: a frame file that exists is whole.
+  const std::string path = file(k), temporary = path + ".part";
+  h5::File f = h5::File::create(temporary);
+  f.attribute("/", "token", std::vector<std::int64_t>{as_stored(token_)});
+  f.attribute("/", "step", std::vector<std::int64_t>{step});
+  f.attribute("/", "time", time);
+  f.attribute("/", "beads", std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
+  f.write("/position", flat(p.position), {n, 3});
+  f.write("/velocity", flat(p.velocity), {n, 3});
+  f.write("/angular_velocity", flat(p.angular_velocity), {n, 3});
+  f.write("/radius", p.radius, {n});
+  f.write("/mass", p.mass, {n});
+  f.write("/id", p.id, {n});
+  f.close();
+  fs::rename(temporary, path);
   entries_.push_back({step, time, p.size()});
 }
 
 const Particles& FrameSpool::load(std::size_t k, Particles& scratch) const {
-  const std::string g = group(k);
+  const h5::File f = h5::File::open_read(file(k));
   scratch = Particles{};
-  scratch.position = vectors(file_.read_doubles(g + "/position"));
-  scratch.velocity = vectors(file_.read_doubles(g + "/velocity"));
-  scratch.angular_velocity = vectors(file_.read_doubles(g + "/angular_velocity"));
-  scratch.radius = file_.read_doubles(g + "/radius");
-  scratch.mass = file_.read_doubles(g + "/mass");
-  scratch.id = file_.read_ints(g + "/id");
+  scratch.position = vectors(f.read_doubles("/position"));
+  scratch.velocity = vectors(f.read_doubles("/velocity"));
+  scratch.angular_velocity = vectors(f.read_doubles("/angular_velocity"));
+  scratch.radius = f.read_doubles("/radius");
+  scratch.mass = f.read_doubles("/mass");
+  scratch.id = f.read_ints("/id");
   return scratch;
 }
 

@@ -44,6 +44,11 @@ Handle& Handle::operator=(Handle&& other) noexcept {
 Handle::~Handle() {
   if (id_ >= 0 && closer_) closer_(id_);
 }
+herr_t Handle::close() {
+  const herr_t status = id_ >= 0 && closer_ ? closer_(id_) : 0;
+  id_ = -1;
+  return status;
+}
 
 File File::create(const std::string& path) {
   return File(Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), close_file,
@@ -68,6 +73,8 @@ void File::remove(const std::string& object) {
 }
 
 void File::flush() const { check(H5Fflush(id(), H5F_SCOPE_LOCAL), "flushing " + path_); }
+
+void File::close() { check(handle_.close(), "closing " + path_); }
 
 bool File::exists(const std::string& object) const {
   // Walk the path so a missing parent is "no", not an error.

@@ -146,10 +146,10 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
   const std::string g = "/checkpoint";
   f.make_group(g);
   f.attribute(g, "complete", protocol.finished() ? 1.0 : 0.0);
-  if (frames_spooled(protocol)) {
-    protocol.frame_store().flush();  // the spool holds at least what the checkpoint counts
-    f.attribute(g, "spooled_frames",
-                std::vector<std::int64_t>{static_cast<std::int64_t>(protocol.frame_store().entries().size())});
+  if (frames_spooled(protocol)) {  // every frame counted here is a whole file of the spool
+    const FrameStore& store = protocol.frame_store();
+    f.attribute(g, "spooled_frames", std::vector<std::int64_t>{static_cast<std::int64_t>(store.entries().size())});
+    f.attribute(g, "spool_token", std::vector<std::int64_t>{static_cast<std::int64_t>(store.token())});
   }
   f.attribute(g, "time", sim.time());
   f.attribute(g, "step", std::vector<std::int64_t>{sim.step_index()});
@@ -318,6 +318,7 @@ void write_run_file(const std::string& path, const Protocol& protocol, bool over
     // many there are (write_checkpoint; the resume reopens the spool); any other file holds them.
     if (!frames_spooled(protocol)) write_frames(f, protocol);
     write_checkpoint(f, protocol);
+    f.close();  // a file whose close failed is incomplete: it must not be renamed into place
   } catch (...) {
     std::remove(temporary.c_str());
     throw;
@@ -613,10 +614,11 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
 
 }  // namespace
 
-std::int64_t spooled_frame_count(const std::string& checkpoint_path) {
+std::optional<SpooledFrames> spooled_frames(const std::string& checkpoint_path) {
   const h5::File f = h5::File::open_read(checkpoint_path);
-  if (!f.exists("/checkpoint") || !f.has_attribute("/checkpoint", "spooled_frames")) return -1;
-  return f.read_ints_attribute("/checkpoint", "spooled_frames").at(0);
+  if (!f.exists("/checkpoint") || !f.has_attribute("/checkpoint", "spooled_frames")) return std::nullopt;
+  return SpooledFrames{static_cast<std::size_t>(f.read_ints_attribute("/checkpoint", "spooled_frames").at(0)),
+                       static_cast<std::uint64_t>(f.read_ints_attribute("/checkpoint", "spool_token").at(0))};
 }
 
 Protocol resume_protocol(const std::string& checkpoint_path) {

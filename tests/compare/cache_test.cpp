@@ -94,6 +94,23 @@ TEST_F(Cache, InterruptedSweepResumes) {
   EXPECT_EQ(sweep(), 1u);
 }
 
+TEST_F(Cache, InterruptedCaseIsResumedNotStartedAgain) {
+  ASSERT_EQ(sweep(), 4u);
+  // One case as a Ctrl-C leaves it: no run file, dem's checkpoint beside where it would be.
+  fs::path dir;
+  for (const auto& entry : fs::directory_iterator(dir_ / "results"))
+    if (dir.empty() && fs::exists(entry.path() / "run.h5")) dir = entry.path();
+  ASSERT_FALSE(dir.empty());
+  fs::remove(dir / "run.h5");
+  std::ofstream(dir / "run.h5.checkpoint") << "checkpoint";
+  EXPECT_EQ(sweep(), 1u);
+  std::ifstream log(log_);
+  std::string line, last;
+  while (std::getline(log, line)) last = line;
+  EXPECT_EQ(last.rfind("resume " + (dir / "run.h5").string(), 0), 0u) << last;
+  EXPECT_TRUE(fs::exists(dir / "run.h5"));
+}
+
 TEST_F(Cache, FailedRunNamesTheCaseAndItsLog) {
   options_.dem_sets = {"settle.max_time=13"};
   try {

@@ -22,7 +22,8 @@ inline std::string real_dem() { return SILOSCOPE_DEM_EXECUTABLE; }
 
 // A dem stand-in: `show` and `keys` go to the real dem; `run` appends its arguments to `log`,
 // fails (exit 3) for a scenario with settle.max_time = 13, and otherwise writes a placeholder
-// run file through a temporary name, as dem does.
+// run file through a temporary name, as dem does; `resume RUN` logs too, writes RUN and removes
+// its checkpoint.
 inline std::filesystem::path write_fake_dem(const std::filesystem::path& dir,
                                             const std::filesystem::path& log) {
   const auto path = dir / "fake-dem";
@@ -35,6 +36,9 @@ inline std::filesystem::path write_fake_dem(const std::filesystem::path& dir,
       << "    out=''\n"
       << "    while [ $# -gt 0 ]; do if [ \"$1\" = --out ]; then out=\"$2\"; fi; shift; done\n"
       << "    printf fake > \"$out.tmp\" && mv \"$out.tmp\" \"$out\" ;;\n"
+      << "  resume)\n"
+      << "    echo \"$@\" >> '" << log.string() << "'\n"
+      << "    printf fake > \"$2.tmp\" && mv \"$2.tmp\" \"$2\" && rm -f \"$2.checkpoint\" ;;\n"
       << "  *) exec '" << real_dem() << "' \"$@\" ;;\n"
       << "esac\n";
   out.close();

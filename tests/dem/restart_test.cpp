@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 
 #include "siloscope/dem/frame_spool.hpp"
@@ -91,37 +92,40 @@ TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
 }
 
 TEST(Restart, ResumedRunWithSpooledFramesIsBitIdentical) {
-  // As dem does it: frames spooled to a file, the checkpoint counting them; the first run goes
-  // on past its checkpoint before it "dies", so the spool holds frames the resume must drop.
+  // As dem does it: frames spooled to disk, the checkpoint counting them; the first run goes on
+  // past its checkpoint and is then "killed" in the middle of a frame, so the spool holds frames
+  // the resume must drop, and a half-written one.
   const Scenario scenario = tiny({"output.frame_interval=0.5"});
   Protocol whole(scenario);
   whole.run();
 
-  const std::string checkpoint = temp_path("spooled_checkpoint"), spool = temp_path("spool");
-  std::int64_t counted = -1;
+  const std::string checkpoint = temp_path("spooled_checkpoint"), spool = temp_path("spool") + ".frames";
+  std::optional<SpooledFrames> counted;
   {
     Protocol first(scenario);
     first.set_frame_store(FrameSpool::create(spool));
     first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 3.0);
     first.set_stop_time(whole.stages().at(1).end_time + 0.5);
     EXPECT_THROW(first.run(), Interrupted);  // checkpoints at t = 3, 6, ... and at the stop
-    counted = spooled_frame_count(checkpoint);
-    ASSERT_GT(counted, 5);
-    ASSERT_EQ(static_cast<std::size_t>(counted), first.frame_store().entries().size());
-    first.frame_store().flush();
+    counted = spooled_frames(checkpoint);
+    ASSERT_TRUE(counted.has_value());
+    ASSERT_GT(counted->count, 5u);
+    ASSERT_EQ(counted->count, first.frame_store().entries().size());
+    EXPECT_EQ(counted->token, first.frame_store().token());
   }
   {
-    // Two more frames after the checkpoint, as if the process had run on and been killed.
-    const auto extra = FrameSpool::reopen(spool, static_cast<std::size_t>(counted));
+    // Two more whole frames after the checkpoint, then one cut off by the kill.
+    const auto extra = FrameSpool::reopen(spool, counted->count, counted->token);
     extra->append(999999, 99.9, whole.simulation().particles());
     extra->append(999998, 99.8, whole.simulation().particles());
+    std::ofstream(spool + "/" + std::to_string(counted->count + 2) + ".h5.part") << "half a frame";
   }
+  EXPECT_THROW(FrameSpool::reopen(spool, counted->count, counted->token + 1), h5::Error);  // another run's
   Protocol second = resume_protocol(checkpoint);
   EXPECT_TRUE(second.frames().empty());  // the checkpoint holds none itself
-  second.set_frame_store(FrameSpool::reopen(spool, static_cast<std::size_t>(counted)));
-  EXPECT_EQ(second.frame_store().entries().size(), static_cast<std::size_t>(counted));
+  second.set_frame_store(FrameSpool::reopen(spool, counted->count, counted->token));
+  EXPECT_EQ(second.frame_store().entries().size(), counted->count);
   second.run();
-  EXPECT_TRUE(second.frame_store().persistent());
   expect_same_frames(whole, second);
 
   // The run file copies them in from the spool: the same trajectory as from memory.
@@ -140,15 +144,18 @@ TEST(Restart, ResumedRunWithSpooledFramesIsBitIdentical) {
     }
     EXPECT_GT(unpoured, 0u) << name;  // the early frames have rows for beads not yet poured
   }
-  for (const std::string& path : {checkpoint, spool, from_memory, from_spool}) std::filesystem::remove(path);
+  for (const std::string& path : {checkpoint, from_memory, from_spool}) std::filesystem::remove(path);
+  std::filesystem::remove_all(spool);
 }
 
 TEST(FrameSpool, FramesComeBackAndAReopenKeepsTheCountedOnes) {
-  const std::string path = temp_path("spool_unit");
+  const std::string directory = temp_path("spool_unit") + ".frames";
   Particles p;
   for (int i = 0; i < 3; ++i) p.add(Vec3(i, 0.5 * i, 1.0 / 3 + i), Vec3(0, 0, -i), 0.5 + 0.01 * i, 1.0 + i, 7 - i);
+  std::uint64_t token = 0;
   {
-    auto spool = FrameSpool::create(path);
+    auto spool = FrameSpool::create(directory);
+    token = spool->token();
     spool->append(10, 1.0, p);
     p.add(Vec3(9, 9, 9), Vec3(1, 2, 3), 0.5, 1.0, 42);
     p.angular_velocity.back() = Vec3(-1, 0.25, 3);
@@ -164,18 +171,22 @@ TEST(FrameSpool, FramesComeBackAndAReopenKeepsTheCountedOnes) {
     EXPECT_EQ(back.id, p.id);
     EXPECT_EQ(spool->load(0, scratch).size(), 3u);
   }
-  auto reopened = FrameSpool::reopen(path, 2);
+  EXPECT_NE(FrameSpool::create(directory + "2")->token(), token);  // spools are told apart
+  std::filesystem::remove_all(directory + "2");
+  auto reopened = FrameSpool::reopen(directory, 2, token);
   ASSERT_EQ(reopened->entries().size(), 2u);
   EXPECT_EQ(reopened->entries()[1].step, 20);
   EXPECT_EQ(reopened->entries()[1].time, 2.0);
   EXPECT_EQ(reopened->entries()[1].beads, 4u);
+  EXPECT_FALSE(std::filesystem::exists(directory + "/2.h5"));  // the uncounted frame is gone
   reopened->append(40, 4.0, p);
   ASSERT_EQ(reopened->entries().size(), 3u);
   Particles scratch;
   EXPECT_EQ(reopened->load(2, scratch).id, p.id);
+  EXPECT_EQ(reopened->entries()[2].step, 40);
   reopened.reset();
-  EXPECT_THROW(FrameSpool::reopen(path, 5), h5::Error);  // the checkpoint counts more than it holds
-  std::filesystem::remove(path);
+  EXPECT_THROW(FrameSpool::reopen(directory, 5, token), h5::Error);  // the checkpoint counts more
+  std::filesystem::remove_all(directory);
 }
 
 TEST(RunFile, TrajectoryEndsWithTheFinalState) {

@@ -33,6 +33,9 @@ class Handle {
   Handle& operator=(Handle&& other) noexcept;
   ~Handle();
   hid_t get() const { return id_; }
+  // Closes now and says whether that worked (the destructor cannot: a file's last metadata is
+  // written at its close, and a failure there must stop a rename into place).
+  herr_t close();
 
  private:
   hid_t id_ = -1;
@@ -51,6 +54,7 @@ class File {
   bool exists(const std::string& object) const;
   void remove(const std::string& object);  // unlinks a group or dataset (its space is not reclaimed)
   void flush() const;                      // everything written so far, onto the disk
+  void close();  // throws if the file could not be closed cleanly; the object is then empty
 
   // Spans, so that arrays of Eigen 3-vectors (three contiguous doubles each) go out uncopied.
   void write(const std::string& dataset, std::span<const double> values,

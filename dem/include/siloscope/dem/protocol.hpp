@@ -71,7 +71,7 @@ struct FrameView {
 };
 
 // Where a run's recorded trajectory frames go. In memory unless the protocol is given another
-// store: `dem` spools them to a file beside the run (FrameSpool), so that a long trajectory of a
+// store: `dem` spools them to disk beside the run (FrameSpool), so that a long trajectory of a
 // large column costs disk space, not memory.
 class FrameStore {
  public:
@@ -86,10 +86,10 @@ class FrameStore {
   // Frame k's beads (positions, velocities, spins, radii, masses, ids), loaded into `scratch`
   // unless the store holds them in memory.
   virtual const Particles& load(std::size_t k, Particles& scratch) const = 0;
-  // True if the frames outlive the process: a checkpoint then records how many there are, not
-  // the frames themselves.
+  // True if the frames outlive the process: a checkpoint then records how many there are and
+  // the store's token, not the frames themselves.
   virtual bool persistent() const { return false; }
-  virtual void flush() const {}
+  virtual std::uint64_t token() const { return 0; }
 };
 
 class MemoryFrameStore final : public FrameStore {

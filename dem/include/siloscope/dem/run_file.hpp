@@ -2,6 +2,7 @@
 // renamed, so a reader never sees half a file; and the reader the comparison layer uses.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,9 +58,13 @@ SimulationState read_final_state(const std::string& path);
 // Rebuilds a protocol from a checkpoint (scenario, state, protocol position, samples so far, and
 // the trajectory frames unless they were spooled: see spooled_frame_count).
 Protocol resume_protocol(const std::string& checkpoint_path);
-// How many frames the spool held when the checkpoint was written; -1 if the checkpoint holds
-// its frames itself.
-std::int64_t spooled_frame_count(const std::string& checkpoint_path);
+// How many frames the spool held when the checkpoint was written, and the spool's token; none if
+// the checkpoint holds its frames itself.
+struct SpooledFrames {
+  std::size_t count;
+  std::uint64_t token;
+};
+std::optional<SpooledFrames> spooled_frames(const std::string& checkpoint_path);
 
 // Where a run writing `out` keeps its checkpoint, and its spooled frames, while it is not
 // finished.
