@@ -122,16 +122,16 @@ int run(const std::string& path, const std::vector<std::string>& sets, const std
   check_output_path(out, force);
   check_output_path(sidecar_path(out, ".xdmf"), force);
   check_output_path(sidecar_path(out, ".dump"), force);
-  // What an interrupted run to the same output left is not scratch while it can be resumed.
+  // What an interrupted run to the same output left is not scratch while it can be resumed, that
+  // is while its checkpoint is there; frames without a checkpoint (a run killed before its
+  // first) can never be resumed and are cleared.
   const std::string checkpoint = checkpoint_path_for(out), spool = frame_spool_path_for(out);
-  if (std::filesystem::exists(checkpoint) || std::filesystem::exists(spool)) {
-    if (!force)
-      throw ScenarioError("an interrupted run to " + out + " left " + checkpoint +
-                          (std::filesystem::exists(spool) ? " and " + spool + "/" : std::string()) +
-                          ": `dem resume " + out + "` continues it, --force starts afresh and removes them");
-    std::filesystem::remove(checkpoint);
-    std::filesystem::remove_all(spool);
-  }
+  if (std::filesystem::exists(checkpoint) && !force)
+    throw ScenarioError("an interrupted run to " + out + " left " + checkpoint +
+                        (std::filesystem::exists(spool) ? " and " + spool + "/" : std::string()) +
+                        ": `dem resume " + out + "` continues it, --force starts afresh and removes them");
+  std::filesystem::remove(checkpoint);
+  std::filesystem::remove_all(spool);
   Protocol protocol(sc);
   if (sc.frame_interval > 0) protocol.set_frame_store(FrameSpool::create(spool));
   return execute(protocol, path.empty() ? "embedded default" : path, out, force, stop_at);
@@ -175,7 +175,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", scenario, "scenario TOML file (default: the embedded small silo)")
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--out,-o", out, "output run file (HDF5, H5MD layout)");
-  run_cmd->add_flag("--force", force, "overwrite the output file if it exists");
+  run_cmd->add_flag("--force", force,
+                    "overwrite the output file if it exists, and discard an interrupted run's checkpoint and frames");
   run_cmd->add_option("--set", sets, "override a scenario key: --set silo.radius=6 (repeatable)");
   run_cmd->add_option("--threads", threads, "OpenMP threads (default: the scenario's, else all)")
       ->check(CLI::NonNegativeNumber);

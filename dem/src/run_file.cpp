@@ -133,7 +133,7 @@ void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>
 }
 
 // The full restart state, in the engine's internal order (bit-identical continuation).
-// True while a run's frames live in a spool file (FrameSpool), not in what is being written.
+// True while a run's frames live in its spool (FrameSpool), not in what is being written.
 bool frames_spooled(const Protocol& protocol) {
   return protocol.frame_store().persistent() && !protocol.finished();
 }
@@ -314,8 +314,8 @@ void write_run_file(const std::string& path, const Protocol& protocol, bool over
       f.write("/observables/batch_filling/step", steps, {steps.size()});
       f.attribute("/observables/batch_filling/apparent_mass", "unit", std::string("m"));
     }
-    // A checkpoint of a run whose frames are spooled to a file of their own records only how
-    // many there are (write_checkpoint; the resume reopens the spool); any other file holds them.
+    // A checkpoint of a run whose frames are spooled records only how many there are
+    // (write_checkpoint; the resume reopens the spool); any other file holds them.
     if (!frames_spooled(protocol)) write_frames(f, protocol);
     write_checkpoint(f, protocol);
     f.close();  // a file whose close failed is incomplete: it must not be renamed into place
@@ -617,6 +617,9 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
 std::optional<SpooledFrames> spooled_frames(const std::string& checkpoint_path) {
   const h5::File f = h5::File::open_read(checkpoint_path);
   if (!f.exists("/checkpoint") || !f.has_attribute("/checkpoint", "spooled_frames")) return std::nullopt;
+  if (!f.has_attribute("/checkpoint", "spool_token"))
+    throw h5::Error(checkpoint_path + " comes from a development build whose frame spool cannot be resumed; "
+                    "start the run afresh with dem run --force");
   return SpooledFrames{static_cast<std::size_t>(f.read_ints_attribute("/checkpoint", "spooled_frames").at(0)),
                        static_cast<std::uint64_t>(f.read_ints_attribute("/checkpoint", "spool_token").at(0))};
 }

@@ -56,7 +56,7 @@ RunData read_run_file(const std::string& path);
 SimulationState read_final_state(const std::string& path);
 
 // Rebuilds a protocol from a checkpoint (scenario, state, protocol position, samples so far, and
-// the trajectory frames unless they were spooled: see spooled_frame_count).
+// the trajectory frames unless they were spooled: see spooled_frames).
 Protocol resume_protocol(const std::string& checkpoint_path);
 // How many frames the spool held when the checkpoint was written, and the spool's token; none if
 // the checkpoint holds its frames itself.
