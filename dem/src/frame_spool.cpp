@@ -3,26 +3,15 @@
 
 #include <filesystem>
 #include <random>
-#include <span>
 
 #include "siloscope/dem/hdf5_file.hpp"
+#include "siloscope/dem/run_file.hpp"
 
 namespace siloscope::dem {
 
 namespace fs = std::filesystem;
 
 namespace {
-std::span<const double> flat(const std::vector<Vec3>& v) {
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));  // three contiguous doubles, no padding
-  return {v.empty() ? nullptr : v.front().data(), 3 * v.size()};
-}
-
-std::vector<Vec3> vectors(const std::vector<double>& v) {
-  std::vector<Vec3> out(v.size() / 3);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-  return out;
-}
-
 // HDF5 has no unsigned 64-bit attribute in this wrapper: the token's bits travel as a signed one.
 std::int64_t as_stored(std::uint64_t token) { return static_cast<std::int64_t>(token); }
 }  // namespace
@@ -65,9 +54,10 @@ void FrameSpool::append(std::int64_t step, double time, const Particles& p) {
   f.attribute("/", "step", std::vector<std::int64_t>{step});
   f.attribute("/", "time", time);
   f.attribute("/", "beads", std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
-  f.write("/position", flat(p.position), {n, 3});
-  f.write("/velocity", flat(p.velocity), {n, 3});
-  f.write("/angular_velocity", flat(p.angular_velocity), {n, 3});
+  // Uncompressed: a frame is written once and read once, and soon.
+  write_vectors(f, "/position", p.position, false);
+  write_vectors(f, "/velocity", p.velocity, false);
+  write_vectors(f, "/angular_velocity", p.angular_velocity, false);
   f.write("/radius", p.radius, {n});
   f.write("/mass", p.mass, {n});
   f.write("/id", p.id, {n});
@@ -79,9 +69,10 @@ void FrameSpool::append(std::int64_t step, double time, const Particles& p) {
 const Particles& FrameSpool::load(std::size_t k, Particles& scratch) const {
   const h5::File f = h5::File::open_read(file(k));
   scratch = Particles{};
-  scratch.position = vectors(f.read_doubles("/position"));
-  scratch.velocity = vectors(f.read_doubles("/velocity"));
-  scratch.angular_velocity = vectors(f.read_doubles("/angular_velocity"));
+  const std::string path = file(k);
+  scratch.position = unflatten(f.read_doubles("/position"), path + ":/position");
+  scratch.velocity = unflatten(f.read_doubles("/velocity"), path + ":/velocity");
+  scratch.angular_velocity = unflatten(f.read_doubles("/angular_velocity"), path + ":/angular_velocity");
   scratch.radius = f.read_doubles("/radius");
   scratch.mass = f.read_doubles("/mass");
   scratch.id = f.read_ints("/id");

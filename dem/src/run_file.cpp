@@ -27,6 +27,20 @@ void check_output_path(const std::string& path, bool overwrite) {
     throw ScenarioError("output directory '" + parent.string() + "' does not exist");
 }
 
+std::vector<Vec3> unflatten(const std::vector<double>& v, const std::string& what) {
+  if (v.size() % 3 != 0) throw h5::Error(what + " is not a list of 3-vectors");
+  std::vector<Vec3> out(v.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  return out;
+}
+
+void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>& v, bool compress) {
+  // A Vec3 is three contiguous doubles with no padding, so the array is written in place.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  f.write(name, std::span<const double>(v.empty() ? nullptr : v.front().data(), 3 * v.size()),
+          {v.size(), 3}, compress);
+}
+
 namespace {
 
 void write_series(h5::File& f, const std::string& group, const std::vector<Sample>& samples,
@@ -116,20 +130,6 @@ void write_frames(h5::File& f, const Protocol& protocol) {
   f.make_group("/particles/grains/box");
   f.attribute("/particles/grains/box", "dimension", std::vector<std::int64_t>{3});
   f.attribute("/particles/grains/box", "boundary", std::vector<std::string>{"none", "none", "none"});
-}
-
-std::vector<Vec3> unflatten(const std::vector<double>& v, const std::string& what) {
-  if (v.size() % 3 != 0) throw h5::Error(what + " is not a list of 3-vectors");
-  std::vector<Vec3> out(v.size() / 3);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-  return out;
-}
-
-void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>& v) {
-  // A Vec3 is three contiguous doubles with no padding, so the array is written in place.
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  f.write(name, std::span<const double>(v.empty() ? nullptr : v.front().data(), 3 * v.size()),
-          {v.size(), 3}, true);
 }
 
 // The full restart state, in the engine's internal order (bit-identical continuation).

@@ -90,14 +90,21 @@ void Simulation::rebuild_wall_contacts(const std::vector<std::uint32_t>* new_to_
   }
 }
 
+namespace {
+// Bead i's entry of one of a wall list's per-record arrays; zero for a bead with no record.
+Vec3 of_record(const std::vector<std::int32_t>& record_of, const std::vector<Vec3>& values, std::size_t i) {
+  return i < record_of.size() && record_of[i] >= 0 ? values[static_cast<std::size_t>(record_of[i])] : Vec3::Zero();
+}
+}  // namespace
+
 Vec3 Simulation::wall_force_on(WallKind kind, std::size_t i) const {
   const WallContactList& list = wall_contacts_[static_cast<std::size_t>(kind)];
-  return i < list.record_of.size() && list.record_of[i] >= 0 ? list.force[list.record_of[i]] : Vec3::Zero();
+  return of_record(list.record_of, list.force, i);
 }
 
 Vec3 Simulation::wall_shear_on(WallKind kind, std::size_t i) const {
   const WallContactList& list = wall_contacts_[static_cast<std::size_t>(kind)];
-  return i < list.record_of.size() && list.record_of[i] >= 0 ? list.shear[list.record_of[i]] : Vec3::Zero();
+  return of_record(list.record_of, list.shear, i);
 }
 
 void Simulation::compute_forces(double closing_kick) {

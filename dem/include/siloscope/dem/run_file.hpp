@@ -11,6 +11,10 @@
 
 namespace siloscope::dem {
 
+namespace h5 {
+class File;
+}
+
 // Sidecars next to the run file RUN.h5: RUN.xdmf (ParaView: the beads of every frame with
 // radius and velocity, reading the HDF5 datasets) and RUN.dump (a LAMMPS-style text dump that
 // OVITO reads). Same overwrite rule and temporary-name-then-rename as the run file.
@@ -65,6 +69,11 @@ struct SpooledFrames {
   std::uint64_t token;
 };
 std::optional<SpooledFrames> spooled_frames(const std::string& checkpoint_path);
+
+// Arrays of 3-vectors as run files and frame spools store them, [N, 3] doubles: written in place
+// (compressed unless told not), and read back (throws, naming `what`, unless a multiple of 3).
+void write_vectors(h5::File& f, const std::string& name, const std::vector<Vec3>& v, bool compress = true);
+std::vector<Vec3> unflatten(const std::vector<double>& v, const std::string& what);
 
 // Where a run writing `out` keeps its checkpoint, and its spooled frames, while it is not
 // finished.
