@@ -75,9 +75,9 @@ std::vector<CarriedContact> active_contacts(const PairList& pairs,
   }
   std::vector<CarriedContact> out;
   // Rows exist for the particles present at the last build; ones added since have no history.
-  const std::size_t rows = pairs.row_start.empty() ? 0 : pairs.row_start.size() - 1;
+  const std::size_t rows = pairs.row_count();
   for (std::size_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k) {
+    for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_end[i]; ++k) {
       if (pairs.shear[k].squaredNorm() == 0.0) continue;
       std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
       Vec3 s = pairs.shear[k];
@@ -103,10 +103,10 @@ std::vector<CarriedContact> active_contacts(const PairList& pairs,
 }  // namespace
 
 void NeighborList::rebuild(const Particles& particles, double skin,
-                           const std::vector<std::uint32_t>* new_to_old) {
+                           const std::vector<std::uint32_t>* new_to_old, double contact_skin) {
   std::vector<CarriedContact> carried = active_contacts(pairs_, new_to_old, particles.size());
   pairs_ = PairList{};  // the old list is not needed any more: peak memory is one list, not two
-  build(particles, skin, carried);
+  build(particles, skin, carried, contact_skin);
 }
 
 void NeighborList::rebuild_with_history(const Particles& particles, double skin,
@@ -117,11 +117,11 @@ void NeighborList::rebuild_with_history(const Particles& particles, double skin,
   std::sort(contacts.begin(), contacts.end(), [](const SeedContact& l, const SeedContact& r) {
     return std::tie(l.first, l.second) < std::tie(r.first, r.second);
   });
-  build(particles, skin, contacts);
+  build(particles, skin, contacts, std::numeric_limits<double>::infinity());
 }
 
 void NeighborList::build(const Particles& particles, double skin,
-                         const std::vector<SeedContact>& carried) {
+                         const std::vector<SeedContact>& carried, double contact_skin) {
   const std::size_t n = particles.size();
   if (n >= (std::size_t{1} << 31)) throw std::length_error("too many particles for 32-bit indices");
 
@@ -202,24 +202,81 @@ void NeighborList::build(const Particles& particles, double skin,
                            " contacts with history; the skin criterion was violated");
   }
 
-  // The incoming view, filled in pair order so it is the same for every thread count; each
-  // particle's entries ascend (compute_forces relies on the first being the earliest row's).
-  next.incoming_start.assign(n + 1, 0);
-  for (std::uint32_t j : next.partner) ++next.incoming_start[j + 1];
-  for (std::size_t i = 0; i < n; ++i) next.incoming_start[i + 1] += next.incoming_start[i];
-  next.incoming_pair.resize(total);
-  next.incoming_row.resize(total);
-  std::vector<std::uint32_t> fill(next.incoming_start.begin(), next.incoming_start.end() - 1);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = next.row_start[i]; k < next.row_start[i + 1]; ++k) {
-      const std::uint32_t q = fill[next.partner[k]]++;
-      next.incoming_pair[q] = k;
-      next.incoming_row[q] = i;
-    }
-  }
-
+  next.candidate = next.partner;
+  next.row_end.assign(next.row_start.begin() + 1, next.row_start.end());
   pairs_ = std::move(next);
   ++rebuilds_;
+  if (contact_skin < std::numeric_limits<double>::infinity()) {
+    select_contacts(particles, contact_skin);
+  } else {
+    build_incoming();
+  }
+}
+
+void NeighborList::select_contacts(const Particles& particles, double contact_skin) {
+  PairList& pl = pairs_;
+  const std::size_t n = pl.row_count();
+  if (particles.size() != n) throw std::logic_error("select_contacts: the particles changed since the build");
+  const auto& x = particles.position;
+  const auto& a = particles.radius;
+  // After release_pair_results there are no results to clear (the next evaluation assigns them).
+  const bool has_output = pl.output.size() == pl.pair_count();
+  struct Carried {
+    std::uint32_t partner;
+    std::uint8_t touching;
+    Vec3 shear;
+  };
+  // Rows are independent (each writes its own slots only), so any team gives the same list.
+#pragma omp parallel
+  {
+    std::vector<Carried> carried;  // row i's pairs with history, copied before the row is rewritten
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      carried.clear();
+      for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k)
+        if (pl.touching[k] || pl.shear[k] != Vec3::Zero()) carried.push_back({pl.partner[k], pl.touching[k], pl.shear[k]});
+      const Vec3 x_i = x[i];
+      const double a_i = a[i];
+      std::uint32_t slot = pl.row_start[i];
+      std::size_t c = 0;
+      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+        const std::uint32_t j = pl.candidate[k];
+        const double cut = a_i + a[j] + contact_skin;
+        if (!((x_i - x[j]).squaredNorm() < cut * cut)) continue;
+        while (c < carried.size() && carried[c].partner < j) ++c;
+        const bool kept = c < carried.size() && carried[c].partner == j;
+        pl.partner[slot] = j;
+        pl.shear[slot] = kept ? carried[c].shear : Vec3::Zero();
+        pl.touching[slot] = kept ? carried[c].touching : 0;
+        if (has_output) pl.output[slot] = PairList::Output{};
+        ++slot;
+      }
+      pl.row_end[i] = slot;
+    }
+  }
+  build_incoming();
+}
+
+// The incoming view, filled in pair order so it is the same for every thread count; each
+// particle's entries ascend (compute_forces relies on the first being the earliest row's).
+void NeighborList::build_incoming() {
+  PairList& pl = pairs_;
+  const std::size_t n = pl.row_count();
+  pl.incoming_start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) ++pl.incoming_start[pl.partner[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) pl.incoming_start[i + 1] += pl.incoming_start[i];
+  const std::size_t total = pl.incoming_start[n];
+  pl.incoming_pair.resize(total);
+  pl.incoming_row.resize(total);
+  std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
+      const std::uint32_t q = fill[pl.partner[k]]++;
+      pl.incoming_pair[q] = k;
+      pl.incoming_row[q] = i;
+    }
+  }
 }
 
 }  // namespace siloscope::dem

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 #include <optional>
 #include <sstream>
@@ -16,6 +17,8 @@ Simulation::Simulation(SimulationSettings settings)
     : settings_(std::move(settings)), kernel_isa_(default_kernel_isa()) {
   if (!(settings_.dt > 0.0)) throw std::invalid_argument("time.dt must be positive");
   if (!(settings_.skin > 0.0)) throw std::invalid_argument("neighbor.skin must be positive");
+  if (!(settings_.contact_skin_fraction > 0.0 && settings_.contact_skin_fraction <= 1.0))
+    throw std::invalid_argument("contact_skin_fraction must be in (0, 1]");
 }
 
 std::int64_t Simulation::add_particle(const Vec3& position, const Vec3& velocity, double radius,
@@ -39,7 +42,8 @@ void Simulation::rebuild_neighbors() {
     order = neighbors_.spatial_order(particles_, settings_.skin);
     permute(particles_, order);
   }
-  neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr);
+  neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr, contact_skin());
+  contact_drift_ = 0.0;
   position_at_build_ = particles_.position;
   rebuild_wall_contacts(sort ? &order : nullptr);
   needs_rebuild_ = false;
@@ -108,7 +112,15 @@ Vec3 Simulation::wall_shear_on(WallKind kind, std::size_t i) const {
 }
 
 void Simulation::compute_forces(double closing_kick) {
-  if (needs_rebuild_) rebuild_neighbors();
+  if (needs_rebuild_) {
+    rebuild_neighbors();
+  } else if (2.0 * contact_drift_ >= 0.999 * contact_skin()) {
+    // A pair left out of the contact list may have closed its gap (0.999: a margin far above the
+    // rounding of the positions): select it again for these positions.
+    neighbors_.select_contacts(particles_, contact_skin());
+    contact_drift_ = 0.0;
+    ++contact_selections_;
+  }
   const std::size_t n = particles_.size();
   const double dt = settings_.dt;
   const ContactParameters& law = settings_.contact;
@@ -238,7 +250,7 @@ void Simulation::compute_forces(double closing_kick) {
           row_first[i - first] = count;
           const Vec3 x_i = x[i];
           const double a_i = a[i];
-          for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+          for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
             const std::uint32_t j = pl.partner[k];
             const double contact = a_i + a[j];
             const bool touches = (x_i - x[j]).squaredNorm() < contact * contact;
@@ -313,10 +325,11 @@ void Simulation::step() {
   const double half = 0.5 * dt;
   auto& p = particles_;
   double max_sq = 0.0;  // largest displacement since the last build, checked every step
+  double max_speed_sq = 0.0;  // of this step's drift, for the contact list's bound
   // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
   balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
-#pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq)
+#pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq, max_speed_sq)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     const auto members = static_cast<std::size_t>(omp_get_num_threads());
@@ -328,6 +341,7 @@ void Simulation::step() {
         p.velocity[i] += half * inv_m * p.force[i];
         p.angular_velocity[i] += half * inv_i * p.torque[i];
         p.position[i] += dt * p.velocity[i];
+        max_speed_sq = std::max(max_speed_sq, p.velocity[i].squaredNorm());
         max_sq = std::max(max_sq, (p.position[i] - position_at_build_[i]).squaredNorm());
       }
     }
@@ -338,6 +352,7 @@ void Simulation::step() {
   }
   const double trigger = 0.5 * settings_.skin;
   if (max_sq > trigger * trigger) needs_rebuild_ = true;
+  contact_drift_ += dt * std::sqrt(max_speed_sq);
   compute_forces(half);  // and the second half kick
   time_ += dt;
   ++step_;
@@ -446,6 +461,9 @@ void Simulation::restore(const SimulationState& st) {
   neighbors_.rebuild_with_history(at_build, settings_.skin, st.pair_history);
   neighbors_.set_rebuild_count(static_cast<std::size_t>(st.rebuilds));
   needs_rebuild_ = false;
+  // The contact list is every Verlet pair now; it is selected for the current positions before
+  // the next evaluation.
+  contact_drift_ = std::numeric_limits<double>::infinity();
   // Forces of the last evaluation come with the state; evaluating again would add v_t dt to the
   // history a second time.
   forces_valid_ = true;

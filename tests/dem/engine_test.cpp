@@ -12,9 +12,11 @@ using namespace siloscope::dem;
 namespace {
 
 // A loose random cloud of beads inside the silo, falling onto the floor.
-Simulation cloud(int n, double skin, int sort_every, std::uint64_t seed = 3) {
+Simulation cloud(int n, double skin, int sort_every, std::uint64_t seed = 3,
+                 double contact_skin_fraction = 1.0 / 16.0) {
   SimulationSettings s;
   s.skin = skin;
+  s.contact_skin_fraction = contact_skin_fraction;
   s.sort_every = sort_every;
   s.walls[1].position = 4.0;
   Simulation sim(s);
@@ -46,18 +48,39 @@ TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
   sim.run(1);
   const Particles& p = sim.particles();
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> contacts;
   const PairList& pl = sim.neighbors().pairs();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) listed.insert({i, pl.partner[k]});
-  // Every pair closer than a_i + a_j (touching) must be listed; nothing beyond the cut-off.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) listed.insert({i, pl.candidate[k]});
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) contacts.insert({i, pl.partner[k]});
+  }
+  // Every pair closer than a_i + a_j (touching) must be listed, in the Verlet list and in the
+  // contact list; nothing beyond the cut-off.
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t j = i + 1; j < p.size(); ++j) {
       const double r = (p.position[i] - p.position[j]).norm();
       if (r < 1.0) {
         EXPECT_TRUE(listed.count({i, j})) << i << " " << j;
+        EXPECT_TRUE(contacts.count({i, j})) << i << " " << j;
       }
     }
   for (auto [i, j] : listed) EXPECT_LT((p.position[i] - p.position[j]).norm(), 1.0 + 0.3 + 0.15 + 1e-9);
+  for (auto c : contacts) EXPECT_TRUE(listed.count(c));
+  EXPECT_LT(contacts.size(), listed.size());
+}
+
+// The contact list only skips pairs that cannot touch before it is selected again, so how
+// tight it is changes no bit: here beads fall ~9 d/tau onto the floor and each other, and the
+// tight list (skin 0.3/64) is selected again every few steps, the loose one (the whole skin)
+// almost never. A pair missed while it touches would lose its force and history at once.
+TEST(ContactList, HowTightItIsChangesNoBit) {
+  Simulation tight = cloud(300, 0.3, 10, 3, 1.0 / 64.0);
+  Simulation loose = cloud(300, 0.3, 10, 3, 1.0);
+  tight.run(20000);
+  loose.run(20000);
+  EXPECT_GT(tight.contact_selection_count(), 1000);
+  EXPECT_LT(tight.neighbors().pairs().contact_list_size(), loose.neighbors().pairs().contact_list_size());
+  EXPECT_EQ(by_id(tight), by_id(loose));
 }
 
 TEST(Engine, ResultDoesNotDependOnTheSkinOrSortingBeyondRoundOff) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "siloscope/dem/particles.hpp"
@@ -22,10 +23,20 @@ struct CellGrid {
   std::size_t cell_count() const { return static_cast<std::size_t>(nx) * ny * nz; }
 };
 
-// Pairs (i, j > i) closer than a_i + a_j + skin, in compressed rows by i, each row sorted by j.
+// The Verlet list and, inside it, the contact list the force loop walks.
+//
+// Row i has one slot per Verlet pair (i, j > i), the pairs closer than a_i + a_j + skin at the
+// last build: slots [row_start[i], row_start[i + 1]), with the partners in `candidate`, each row
+// sorted by j. The contact list uses the first slots of each row, [row_start[i], row_end[i]): the
+// Verlet pairs closer than a_i + a_j + contact_skin when it was last selected, sorted by j, with
+// their partner, history and results. A pair outside it cannot touch before it is selected again
+// (Simulation selects again once the beads may have closed the gap: issue 6), so the force loop
+// and the gather skip the ~40% of Verlet pairs that are open by more than contact_skin.
 struct PairList {
   std::vector<std::uint32_t> row_start;  // size N + 1
-  std::vector<std::uint32_t> partner;
+  std::vector<std::uint32_t> candidate;  // per slot: the Verlet pair's partner
+  std::vector<std::uint32_t> row_end;    // size N: the end of row i's contact list
+  std::vector<std::uint32_t> partner;    // per slot of the contact list
   std::vector<Vec3> shear;        // Delta s_t of i relative to j; zero when not in contact
   // What the last evaluation left for the gather, half a cache line each: the force F on i (on
   // j: minus it) and the lever (a_j - h)/r, h = delta/2, that gives the torque on j as
@@ -38,20 +49,29 @@ struct PairList {
   // 1 while the pair touched at the last evaluation; 0 means its shear and output are all zero
   // (so an open pair that stays open needs no store).
   std::vector<std::uint8_t> touching;
-  // The same pairs seen from j: for each particle the indices of pairs where it is the partner.
+  // The contact list seen from j: for each particle the slots where it is the partner, ascending.
   std::vector<std::uint32_t> incoming_start;
   std::vector<std::uint32_t> incoming_pair;
   std::vector<std::uint32_t> incoming_row;  // the row i of each incoming pair
 
-  std::size_t pair_count() const { return partner.size(); }
+  std::size_t pair_count() const { return partner.size(); }  // slots
+  std::size_t row_count() const { return row_end.size(); }
+  std::size_t contact_list_size() const { return incoming_pair.size(); }
 };
 
 class NeighborList {
  public:
   // Rebuilds the list for the current positions. When `new_to_old` is non-null the particles were
-  // just re-ordered by it (already applied to `particles`), and history is carried across.
+  // just re-ordered by it (already applied to `particles`), and history is carried across. The
+  // contact list is selected with `contact_skin` (infinite: every Verlet pair).
   void rebuild(const Particles& particles, double skin,
-               const std::vector<std::uint32_t>* new_to_old);
+               const std::vector<std::uint32_t>* new_to_old,
+               double contact_skin = std::numeric_limits<double>::infinity());
+
+  // Selects the contact list again for the current positions: the Verlet pairs closer than
+  // a_i + a_j + contact_skin, each keeping its history. A pair left out is open by more than
+  // contact_skin, so its history is zero or, if it opened since the last evaluation, deleted.
+  void select_contacts(const Particles& particles, double contact_skin);
 
   // A spatially sorted order (by cell) for cache locality; apply it, then call rebuild with it.
   std::vector<std::uint32_t> spatial_order(const Particles& particles, double skin);
@@ -62,7 +82,8 @@ class NeighborList {
   void set_rebuild_count(std::size_t count) { rebuilds_ = count; }
 
   // Rebuilds for `particles` with history given per pair (first < second, by index); used on
-  // restart, where the list must be built from the positions of the last build.
+  // restart, where the list must be built from the positions of the last build. The contact list
+  // is then every Verlet pair (select it again for the current positions before using it).
   struct SeedContact {
     std::uint32_t first, second;
     Vec3 shear;
@@ -71,7 +92,9 @@ class NeighborList {
                             std::vector<SeedContact> contacts);
 
  private:
-  void build(const Particles& particles, double skin, const std::vector<SeedContact>& carried);
+  void build(const Particles& particles, double skin, const std::vector<SeedContact>& carried,
+             double contact_skin);
+  void build_incoming();
   CellGrid grid_;
   PairList pairs_;
   std::size_t rebuilds_ = 0;

@@ -24,6 +24,9 @@ struct SimulationSettings {
       Wall{WallKind::kCylinder, true, 5.0, Vec3::Zero(), 0.5},
       Wall{WallKind::kLid, false, 1e9, Vec3::Zero(), 0.5}};
   double skin = 0.3;         // Verlet skin, rebuild when a particle moved more than skin/2
+  // The contact list's skin as a fraction of `skin` (see PairList): smaller skips more open pairs
+  // in every step, and selects the list again more often. Results do not depend on it.
+  double contact_skin_fraction = 1.0 / 16.0;
   int sort_every = 20;       // re-sort particles spatially every this many rebuilds (0: never)
   int finite_check_every = 1000;  // steps between checks that the state holds no NaN/inf
 };
@@ -106,6 +109,8 @@ class Simulation {
   void for_each_pair_history(Visitor&& visit) const;
   const std::vector<Vec3>& position_at_build() const { return position_at_build_; }
   std::int64_t rebuild_count() const { return static_cast<std::int64_t>(neighbors_.rebuild_count()); }
+  // How often the contact list was selected again between rebuilds (diagnostics).
+  std::int64_t contact_selection_count() const { return contact_selections_; }
 
   SimulationState state() const;
   // Continues from `state`; the walls' friction stays that of this simulation's settings.
@@ -123,6 +128,12 @@ class Simulation {
   Particles particles_;
   NeighborList neighbors_;
   std::vector<Vec3> position_at_build_;
+  double contact_skin() const { return settings_.contact_skin_fraction * settings_.skin; }
+  // A bound on how far any bead moved since the contact list was selected: the sum over steps of
+  // dt max_i |v_i| (the drift's velocities). Two beads closed their gap by at most twice this, so
+  // the list must be selected again before 2 contact_drift_ reaches contact_skin().
+  double contact_drift_ = 0.0;
+  std::int64_t contact_selections_ = 0;
   // Per wall, the beads that can touch it before its list is built again, with their history
   // there. A bead farther than its radius plus the skin from the wall at the build cannot reach
   // it before then: it moves at most skin/2 before the next neighbour build, and the lists are
@@ -166,9 +177,9 @@ class Simulation {
 template <class Visitor>
 void Simulation::for_each_pair_history(Visitor&& visit) const {
   const PairList& pl = neighbors_.pairs();
-  const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
+  const std::size_t rows = pl.row_count();
   for (std::size_t i = 0; i < rows; ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k)
       if (pl.shear[k].squaredNorm() != 0.0) visit(static_cast<std::uint32_t>(i), pl.partner[k], pl.shear[k]);
 }
 
@@ -186,9 +197,9 @@ void Simulation::for_each_pair_contact(Visitor&& visit) const {
     throw std::logic_error("pair contacts measured after release_pair_results(): step first");
   const auto& x = particles_.position;
   const auto& a = particles_.radius;
-  const std::size_t rows = pl.row_start.empty() ? 0 : pl.row_start.size() - 1;
+  const std::size_t rows = pl.row_count();
   for (std::size_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
       const std::uint32_t j = pl.partner[k];
       const Vec3 d = x[i] - x[j];
       const double r = d.norm();
