@@ -20,7 +20,7 @@ static_assert(ContactBatch::kMaxWidth % Lane::size() == 0);
 
 [[gnu::flatten]] void SILOSCOPE_KERNEL_FUNCTION(const ContactParameters& law, double dt,
                                                 double* values, std::size_t stride,
-                                                std::size_t count) {
+                                                std::size_t count, const EqualBeads* equal) {
   const auto load = [&](std::size_t f, std::size_t q) {
     return Lane(values + f * stride + q, stdx::element_aligned);
   };
@@ -32,28 +32,44 @@ static_assert(ContactBatch::kMaxWidth % Lane::size() == 0);
     value.y.copy_to(values + (f + 1) * stride + q, stdx::element_aligned);
     value.z.copy_to(values + (f + 2) * stride + q, stdx::element_aligned);
   };
-  for (std::size_t q = 0; q < count; q += Lane::size()) {
-    const Triple<Lane> d = load3(kSeparation, q);
-    const Lane r = sqrt(dot(d, d));
-    const Lane a_i = load(kRadiusRow, q), a_j = load(kRadiusPartner, q);
-    const Lane m_i = load(kMassRow, q), m_j = load(kMassPartner, q);
-    const Lane contact = a_i + a_j;
-    ContactLanes<Lane> c;
-    c.normal = d / r;
-    c.overlap = contact - r;
-    const Lane h = Lane(0.5) * c.overlap;
-    const Triple<Lane> arm_spin = (a_i - h) * load3(kSpinRow, q) + (a_j - h) * load3(kSpinPartner, q);
-    c.relative_velocity = load3(kVelocity, q) - cross(arm_spin, c.normal);
-    c.hertz_diameter = contact;  // the mean diameter; d for equal beads
-    c.effective_mass = m_i * m_j / (m_i + m_j);
-    const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(kShear, q), dt);
-    // Torques about each centre with the contact point mid-overlap (lever_arm): on i
-    // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
-    const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
-    store3(kShear, q, cf.shear);
-    store3(kForce, q, cf.normal_force + cf.tangential_force);
-    ((a_j - h) / r).copy_to(values + kPartnerLever * stride + q, stdx::element_aligned);
-    store3(kTorqueArmRow, q, (a_i - h) * torque_axis);
+  struct Sizes {
+    Lane a_i, a_j, effective_mass;
+  };
+  // `sizes(q)` gives the radii and effective mass of the vector at q: loaded, or for equal beads
+  // the same lanes every time (m m / (m + m) rounds as m_i m_j / (m_i + m_j) does for equal ones).
+  const auto evaluate_all = [&](auto&& sizes) {
+    for (std::size_t q = 0; q < count; q += Lane::size()) {
+      const Triple<Lane> d = load3(kSeparation, q);
+      const Lane r = sqrt(dot(d, d));
+      const auto [a_i, a_j, effective_mass] = sizes(q);
+      const Lane contact = a_i + a_j;
+      ContactLanes<Lane> c;
+      c.normal = d / r;
+      c.overlap = contact - r;
+      const Lane h = Lane(0.5) * c.overlap;
+      const Triple<Lane> arm_spin = (a_i - h) * load3(kSpinRow, q) + (a_j - h) * load3(kSpinPartner, q);
+      c.relative_velocity = load3(kVelocity, q) - cross(arm_spin, c.normal);
+      c.hertz_diameter = contact;  // the mean diameter; d for equal beads
+      c.effective_mass = effective_mass;
+      const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(kShear, q), dt);
+      // Torques about each centre with the contact point mid-overlap (lever_arm): on i
+      // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
+      const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
+      store3(kShear, q, cf.shear);
+      store3(kForce, q, cf.normal_force + cf.tangential_force);
+      ((a_j - h) / r).copy_to(values + kPartnerLever * stride + q, stdx::element_aligned);
+      store3(kTorqueArmRow, q, (a_i - h) * torque_axis);
+    }
+  };
+  if (equal) {
+    const Lane a(equal->radius), m(equal->mass);
+    const Sizes same{a, a, m * m / (m + m)};
+    evaluate_all([&](std::size_t) { return same; });
+  } else {
+    evaluate_all([&](std::size_t q) {
+      const Lane m_i = load(kMassRow, q), m_j = load(kMassPartner, q);
+      return Sizes{load(kRadiusRow, q), load(kRadiusPartner, q), m_i * m_j / (m_i + m_j)};
+    });
   }
 }
 

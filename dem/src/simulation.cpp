@@ -42,11 +42,21 @@ void Simulation::rebuild_neighbors() {
     order = neighbors_.spatial_order(particles_, settings_.skin);
     permute(particles_, order);
   }
+  find_equal_beads();
   neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr, contact_skin());
   contact_drift_ = 0.0;
   position_at_build_ = particles_.position;
   rebuild_wall_contacts(sort ? &order : nullptr);
   needs_rebuild_ = false;
+}
+
+void Simulation::find_equal_beads() {
+  const Particles& p = particles_;
+  equal_beads_.reset();
+  if (p.size() == 0) return;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (p.radius[i] != p.radius[0] || p.mass[i] != p.mass[0]) return;
+  equal_beads_ = EqualBeads{p.radius[0], p.mass[0]};
 }
 
 namespace {
@@ -154,6 +164,12 @@ void Simulation::compute_forces(double closing_kick) {
     if (wall.enabled) enabled[enabled_count++] = k;
   }
   if (walls_changed) rebuild_wall_contacts(nullptr);
+  // For equal beads (Particles::inertia's expression, so the same bits as per bead).
+  const double equal_mass = equal_beads_ ? equal_beads_->mass : 1.0;
+  const double equal_radius = equal_beads_ ? equal_beads_->radius : 1.0;
+  const double closing_kick_per_mass = closing_kick / equal_mass;
+  const double closing_kick_per_inertia = closing_kick / (0.4 * equal_mass * equal_radius * equal_radius);
+  const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
   // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
   // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
   // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
@@ -203,8 +219,8 @@ void Simulation::compute_forces(double closing_kick) {
     particles_.force[i] = f;
     particles_.torque[i] = t;
     if (closing_kick != 0.0) {
-      particles_.velocity[i] += closing_kick / m[i] * f;
-      particles_.angular_velocity[i] += closing_kick / particles_.inertia(i) * t;
+      particles_.velocity[i] += (equal ? closing_kick_per_mass : closing_kick / m[i]) * f;
+      particles_.angular_velocity[i] += (equal ? closing_kick_per_inertia : closing_kick / particles_.inertia(i)) * t;
     }
   };
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
@@ -267,10 +283,17 @@ void Simulation::compute_forces(double closing_kick) {
           }
         }
         row_first[last - first] = count;
-        batch.reset(count);
+        batch.reset(count, equal);
         for (std::size_t i = first; i < last; ++i) {
           const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
           const double a_i = a[i], m_i = m[i];
+          if (equal) {
+            for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
+              const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
+              batch.add_equal(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k]);
+            }
+            continue;
+          }
           for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
             const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
             batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k], a_i, a[j], m_i, m[j]);
@@ -329,6 +352,11 @@ void Simulation::step() {
   // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
   balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
+  // Equal beads: one division for all (Particles::inertia's expression: the same bits).
+  const bool equal = equal_beads_.has_value();
+  const double equal_inverse_mass = equal ? 1.0 / equal_beads_->mass : 0.0;
+  const double equal_inverse_inertia =
+      equal ? 1.0 / (0.4 * equal_beads_->mass * equal_beads_->radius * equal_beads_->radius) : 0.0;
 #pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq, max_speed_sq)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
@@ -336,8 +364,8 @@ void Simulation::step() {
     for (std::size_t range = thread; range < team; range += members) {
       const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
       for (std::size_t i = balance_.begin(range) * kRowsPerBlock; i < end; ++i) {
-        const double inv_m = 1.0 / p.mass[i];
-        const double inv_i = 1.0 / p.inertia(i);
+        const double inv_m = equal ? equal_inverse_mass : 1.0 / p.mass[i];
+        const double inv_i = equal ? equal_inverse_inertia : 1.0 / p.inertia(i);
         p.velocity[i] += half * inv_m * p.force[i];
         p.angular_velocity[i] += half * inv_i * p.torque[i];
         p.position[i] += dt * p.velocity[i];
@@ -426,6 +454,7 @@ void Simulation::restore(const SimulationState& st) {
     if (c.first >= n || c.second >= n)
       throw std::invalid_argument("restart state: a contact names a particle that does not exist");
   particles_ = st.particles;
+  find_equal_beads();
   if (st.complete) {
     for (std::size_t w = 0; w < kWallCount; ++w) {
       settings_.walls[w].position = st.wall_position[w];

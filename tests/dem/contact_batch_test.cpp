@@ -121,3 +121,42 @@ TEST(ContactBatch, KernelNamesAreCheckedAgainstTheMachine) {
     }
   }
 }
+
+// Equal beads (radius 0.5, mass 1) added without sizes give the bits of the same contacts added
+// with them, for every instruction set: the kernel's broadcast sizes and effective mass round as
+// the loaded ones do.
+TEST(ContactBatch, EqualBeadsWithoutSizesGiveTheSameBits) {
+  const ContactParameters law{2e5, 2e5 * 2 / 7, 50, 30, 0.4};
+  const double dt = 1e-4;
+  std::vector<Contact> contacts = random_contacts(29);
+  for (Contact& c : contacts) {
+    c.separation *= 1.0 / (c.radius_row + c.radius_partner);
+    c.radius_row = c.radius_partner = 0.5;
+    c.mass_row = c.mass_partner = 1.0;
+  }
+  const EqualBeads equal{0.5, 1.0};
+  for (KernelIsa isa : {KernelIsa::kBaseline, KernelIsa::kAvx2, KernelIsa::kAvx512}) {
+    if (!kernel_isa_available(isa)) continue;
+    SCOPED_TRACE(std::string(kernel_isa_name(isa)));
+    ContactBatch sized(isa), unsized(isa);
+    sized.reset(contacts.size());
+    unsized.reset(contacts.size(), &equal);
+    for (const Contact& c : contacts) {
+      sized.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.shear, c.radius_row,
+                c.radius_partner, c.mass_row, c.mass_partner);
+      unsized.add_equal(c.separation, c.velocity, c.spin_row, c.spin_partner, c.shear);
+    }
+    sized.evaluate(law, dt);
+    unsized.evaluate(law, dt);
+    for (std::size_t q = 0; q < contacts.size(); ++q) {
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(unsized.get(kForce, q)[axis], sized.get(kForce, q)[axis]) << "contact " << q;
+        EXPECT_EQ(unsized.get(kShear, q)[axis], sized.get(kShear, q)[axis]) << "contact " << q;
+        EXPECT_EQ(unsized.get(kTorqueArmRow, q)[axis], sized.get(kTorqueArmRow, q)[axis]) << "contact " << q;
+      }
+      EXPECT_EQ(unsized.scalar(kPartnerLever, q), sized.scalar(kPartnerLever, q)) << "contact " << q;
+      // And the results are not trivially equal: every contact here touches and pushes.
+      EXPECT_GT(sized.get(kForce, q).norm(), 0.0) << "contact " << q;
+    }
+  }
+}

@@ -13,7 +13,7 @@ namespace {
 
 // A loose random cloud of beads inside the silo, falling onto the floor.
 Simulation cloud(int n, double skin, int sort_every, std::uint64_t seed = 3,
-                 double contact_skin_fraction = 1.0 / 16.0) {
+                 double contact_skin_fraction = 1.0 / 16.0, double radius = 0.5, double mass = 1.0) {
   SimulationSettings s;
   s.skin = skin;
   s.contact_skin_fraction = contact_skin_fraction;
@@ -30,7 +30,7 @@ Simulation cloud(int n, double skin, int sort_every, std::uint64_t seed = 3,
     for (const Vec3& y : placed) free = free && (x - y).norm() > 1.0;
     if (!free) continue;
     placed.push_back(x);
-    sim.add_particle(x, Vec3(0.1 * u(rng), 0.1 * u(rng), -1.0), 0.5, 1.0);
+    sim.add_particle(x, Vec3(0.1 * u(rng), 0.1 * u(rng), -1.0), radius, mass);
   }
   return sim;
 }
@@ -96,6 +96,25 @@ TEST(Engine, ResultDoesNotDependOnTheSkinOrSortingBeyondRoundOff) {
   for (std::size_t i = 0; i < xa.size(); ++i) worst = std::max(worst, (xa[i] - xb[i]).norm());
   // 3 tau of colliding beads: round-off may grow, but stays far below any contact scale.
   EXPECT_LT(worst, 1e-6);
+}
+
+// Equal beads take the force loop's and the kicks' shared-size path; one smaller bead far from
+// the others (it never touches them) sends the same beads down the per-bead path. Both must give
+// the same bits.
+TEST(Engine, EqualBeadsPathGivesThePerBeadPathsBits) {
+  // A radius and mass that round, even 0.4 m a a against 0.4 m (a a) (0.5 and 1 make all exact).
+  Simulation equal = cloud(300, 0.3, 0, 3, 1.0 / 16.0, 0.47, 0.91);
+  Simulation mixed = cloud(300, 0.3, 0, 3, 1.0 / 16.0, 0.47, 0.91);
+  mixed.add_particle(Vec3(0, 0, 500), Vec3::Zero(), 0.25, 0.125);  // free fall, far above
+  equal.run(20000);
+  mixed.run(20000);
+  std::vector<Vec3> common = by_id(mixed);
+  ASSERT_LT(common.back().z(), 500.0);  // it did move (and so was integrated)
+  common.pop_back();
+  EXPECT_EQ(by_id(equal), common);
+  double spin = 0.0;  // the rotational kick is exercised too
+  for (const Vec3& w : equal.particles().angular_velocity) spin = std::max(spin, w.norm());
+  EXPECT_GT(spin, 0.0);
 }
 
 TEST(Engine, SameSeedAndThreadsGiveBitIdenticalResults) {

@@ -39,11 +39,19 @@ enum ContactField : std::size_t {
   kContactFieldCount = 26
 };
 
+// Beads all of one radius and mass (the paper's monodisperse packings): a batch then carries no
+// radii or masses (their four fields are not written) and the kernel takes these, with the same
+// bits as when every contact carries them.
+struct EqualBeads {
+  double radius, mass;
+};
+
 // Evaluates contacts [0, count) of `values` (field f of contact q at values[f * stride + q]).
 // stride leaves room for a whole last vector: its spare lanes hold whatever earlier contacts left
 // (the storage is initialised once), and their results, possibly NaN, are never read.
+// With `equal` non-null, kRadius* and kMass* are not read.
 void evaluate_contacts(KernelIsa isa, const ContactParameters& law, double dt, double* values,
-                       std::size_t stride, std::size_t count);
+                       std::size_t stride, std::size_t count, const EqualBeads* equal = nullptr);
 
 class ContactBatch {
  public:
@@ -51,8 +59,10 @@ class ContactBatch {
 
   explicit ContactBatch(KernelIsa isa = default_kernel_isa()) : isa_(isa) {}
 
-  // Room for `contacts`, cleared.
-  void reset(std::size_t contacts) {
+  // Room for `contacts`, cleared; with `equal`, the contacts are added with add_equal.
+  void reset(std::size_t contacts, const EqualBeads* equal = nullptr) {
+    equal_ = equal ? *equal : EqualBeads{};
+    has_equal_ = equal != nullptr;
     const std::size_t capacity = (contacts + kMaxWidth - 1) / kMaxWidth * kMaxWidth + kMaxWidth;
     if (capacity > stride_) {
       stride_ = capacity;
@@ -76,9 +86,19 @@ class ContactBatch {
     values_[kMassRow * stride_ + q] = mass_row;
     values_[kMassPartner * stride_ + q] = mass_partner;
   }
+  // The same for a batch reset with EqualBeads.
+  void add_equal(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
+                 const Vec3& spin_partner, const Vec3& shear) {
+    const std::size_t q = count_++;
+    set(kSeparation, q, separation);
+    set(kVelocity, q, velocity);
+    set(kSpinRow, q, spin_row);
+    set(kSpinPartner, q, spin_partner);
+    set(kShear, q, shear);
+  }
 
   void evaluate(const ContactParameters& law, double dt) {
-    if (count_ > 0) evaluate_contacts(isa_, law, dt, values_.data(), stride_, count_);
+    if (count_ > 0) evaluate_contacts(isa_, law, dt, values_.data(), stride_, count_, has_equal_ ? &equal_ : nullptr);
   }
 
   // Read access to the results, by value (a copy of the pointer and stride, so that stores
@@ -105,6 +125,8 @@ class ContactBatch {
   }
 
   KernelIsa isa_;
+  EqualBeads equal_{};
+  bool has_equal_ = false;
   std::size_t stride_ = 0;
   std::size_t count_ = 0;
   std::vector<double> values_;

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -122,6 +123,8 @@ class Simulation {
   // velocity Verlet's second half kick with them.
   void compute_forces(double closing_kick = 0.0);
   void check_finite() const;
+  // Sets equal_beads_ from the particles (after any change to them).
+  void find_equal_beads();
 
   SimulationSettings settings_;
   KernelIsa kernel_isa_;  // of the pair kernel; every choice gives the same bits
@@ -133,6 +136,9 @@ class Simulation {
   // dt max_i |v_i| (the drift's velocities). Two beads closed their gap by at most twice this, so
   // the list must be selected again before 2 contact_drift_ reaches contact_skin().
   double contact_drift_ = 0.0;
+  // Every bead's radius and mass when they are all the same: the force loop and the kicks then
+  // use these, and no division per bead (the same bits as per-bead values).
+  std::optional<EqualBeads> equal_beads_;
   std::int64_t contact_selections_ = 0;
   // Per wall, the beads that can touch it before its list is built again, with their history
   // there. A bead farther than its radius plus the skin from the wall at the build cannot reach
