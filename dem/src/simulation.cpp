@@ -43,11 +43,20 @@ void Simulation::rebuild_neighbors() {
     permute(particles_, order);
   }
   find_equal_beads();
-  neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr, contact_skin());
+  contact_skin_ = next_contact_skin();
+  neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr, contact_skin_);
   contact_drift_ = 0.0;
   position_at_build_ = particles_.position;
   rebuild_wall_contacts(sort ? &order : nullptr);
   needs_rebuild_ = false;
+}
+
+double Simulation::next_contact_skin() const {
+  double top_speed_sq = 0.0;
+  for (const Vec3& v : particles_.velocity) top_speed_sq = std::max(top_speed_sq, v.squaredNorm());
+  const double widest = settings_.contact_skin_fraction * settings_.skin;
+  const double covered = 2.0 * kStepsPerContactSelection * settings_.dt * std::sqrt(top_speed_sq);
+  return std::clamp(covered, widest / 16.0, widest);
 }
 
 void Simulation::find_equal_beads() {
@@ -124,10 +133,11 @@ Vec3 Simulation::wall_shear_on(WallKind kind, std::size_t i) const {
 void Simulation::compute_forces(double closing_kick) {
   if (needs_rebuild_) {
     rebuild_neighbors();
-  } else if (2.0 * contact_drift_ >= 0.999 * contact_skin()) {
+  } else if (2.0 * contact_drift_ >= 0.999 * contact_skin_) {
     // A pair left out of the contact list may have closed its gap (0.999: a margin far above the
     // rounding of the positions): select it again for these positions.
-    neighbors_.select_contacts(particles_, contact_skin());
+    contact_skin_ = next_contact_skin();
+    neighbors_.select_contacts(particles_, contact_skin_);
     contact_drift_ = 0.0;
     ++contact_selections_;
   }

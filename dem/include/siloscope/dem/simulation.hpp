@@ -25,8 +25,9 @@ struct SimulationSettings {
       Wall{WallKind::kCylinder, true, 5.0, Vec3::Zero(), 0.5},
       Wall{WallKind::kLid, false, 1e9, Vec3::Zero(), 0.5}};
   double skin = 0.3;         // Verlet skin, rebuild when a particle moved more than skin/2
-  // The contact list's skin as a fraction of `skin` (see PairList): smaller skips more open pairs
-  // in every step, and selects the list again more often. Results do not depend on it.
+  // The contact list's largest skin as a fraction of `skin` (see PairList). Within it the skin
+  // follows the beads' top speed (Simulation::next_contact_skin); smaller skips more open pairs in
+  // every step and selects the list again more often. Results do not depend on it.
   double contact_skin_fraction = 1.0 / 16.0;
   int sort_every = 20;       // re-sort particles spatially every this many rebuilds (0: never)
   int finite_check_every = 1000;  // steps between checks that the state holds no NaN/inf
@@ -131,10 +132,17 @@ class Simulation {
   Particles particles_;
   NeighborList neighbors_;
   std::vector<Vec3> position_at_build_;
-  double contact_skin() const { return settings_.contact_skin_fraction * settings_.skin; }
+  // The skin for a contact list selected now: what the beads' top speed covers in
+  // kStepsPerContactSelection steps (twice: two beads approach), within [1/16, 1] of
+  // contact_skin_fraction x skin. A tight list is cheaper to walk, and selecting it costs about a
+  // tenth of a step per bead: at the benchmark's 0.16 d/tau that is 0.0016 d and 2.6 list pairs
+  // per bead instead of 3.1 at skin/16.
+  double next_contact_skin() const;
+  static constexpr double kStepsPerContactSelection = 50.0;
+  double contact_skin_ = 0.0;  // of the contact list in use
   // A bound on how far any bead moved since the contact list was selected: the sum over steps of
   // dt max_i |v_i| (the drift's velocities). Two beads closed their gap by at most twice this, so
-  // the list must be selected again before 2 contact_drift_ reaches contact_skin().
+  // the list must be selected again before 2 contact_drift_ reaches contact_skin_.
   double contact_drift_ = 0.0;
   // Every bead's radius and mass when they are all the same: the force loop and the kicks then
   // use these, and no division per bead (the same bits as per-bead values).
