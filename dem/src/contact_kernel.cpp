@@ -15,22 +15,26 @@ namespace siloscope::dem::detail {
 namespace {
 namespace stdx = std::experimental;
 using Lane = stdx::native_simd<double>;
-static_assert(ContactBatch::kMaxWidth % Lane::size() == 0);
+static_assert(kContactBlock % Lane::size() == 0);
 }  // namespace
 
 [[gnu::flatten]] void SILOSCOPE_KERNEL_FUNCTION(const ContactParameters& law, double dt,
-                                                double* values, std::size_t stride,
-                                                std::size_t count, const EqualBeads* equal) {
+                                                double* values, std::size_t count,
+                                                const EqualBeads* equal) {
+  // Lanes q .. q + Lane::size() - 1 lie in one block (Lane::size() divides kContactBlock).
   const auto load = [&](std::size_t f, std::size_t q) {
-    return Lane(values + f * stride + q, stdx::element_aligned);
+    return Lane(values + contact_offset(q) + f * kContactBlock, stdx::element_aligned);
   };
   const auto load3 = [&](std::size_t f, std::size_t q) {
     return Triple<Lane>{load(f, q), load(f + 1, q), load(f + 2, q)};
   };
+  const auto store = [&](std::size_t f, std::size_t q, const Lane& value) {
+    value.copy_to(values + contact_offset(q) + f * kContactBlock, stdx::element_aligned);
+  };
   const auto store3 = [&](std::size_t f, std::size_t q, const Triple<Lane>& value) {
-    value.x.copy_to(values + f * stride + q, stdx::element_aligned);
-    value.y.copy_to(values + (f + 1) * stride + q, stdx::element_aligned);
-    value.z.copy_to(values + (f + 2) * stride + q, stdx::element_aligned);
+    store(f, q, value.x);
+    store(f + 1, q, value.y);
+    store(f + 2, q, value.z);
   };
   struct Sizes {
     Lane a_i, a_j, effective_mass;
@@ -57,7 +61,7 @@ static_assert(ContactBatch::kMaxWidth % Lane::size() == 0);
       const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
       store3(kShear, q, cf.shear);
       store3(kForce, q, cf.normal_force + cf.tangential_force);
-      ((a_j - h) / r).copy_to(values + kPartnerLever * stride + q, stdx::element_aligned);
+      store(kPartnerLever, q, (a_j - h) / r);
       store3(kTorqueArmRow, q, (a_i - h) * torque_axis);
     }
   };

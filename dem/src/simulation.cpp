@@ -145,12 +145,6 @@ void Simulation::compute_forces(double closing_kick) {
   const double dt = settings_.dt;
   const ContactParameters& law = settings_.contact;
   PairList& pl = neighbors_.pairs();
-  const auto& x = particles_.position;
-  const auto& v = particles_.velocity;
-  const auto& w = particles_.angular_velocity;
-  const auto& a = particles_.radius;
-  const auto& m = particles_.mass;
-
   // Released after a run (release_pair_results): a pair open now reads zeros, a touching one
   // writes its result before any gather reads it.
   if (pl.output.size() != pl.pair_count()) pl.output.assign(pl.pair_count(), PairList::Output{});
@@ -180,59 +174,6 @@ void Simulation::compute_forces(double closing_kick) {
   const double closing_kick_per_mass = closing_kick / equal_mass;
   const double closing_kick_per_inertia = closing_kick / (0.4 * equal_mass * equal_radius * equal_radius);
   const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
-  // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
-  // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
-  // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
-  // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
-  const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
-    for (std::uint32_t q = pl.incoming_start[i]; q < pl.incoming_start[i + 1]; ++q) {
-      const PairList::Output& out = pl.output[pl.incoming_pair[q]];
-      f -= out.force;
-      t -= out.partner_lever * (x[pl.incoming_row[q]] - x[i]).cross(out.force);
-    }
-    for (std::size_t e = 0; e < enabled_count; ++e) {
-      const std::size_t k = enabled[e];
-      WallContactList& list = wall_contacts_[k];
-      const std::int32_t record = list.record_of[i];
-      if (record < 0) continue;  // too far from the wall to touch it before the next list
-      const Wall& wall = settings_.walls[k];
-      const bool apart = wall.clearly_apart(x[i], a[i]);
-      const auto [gap, normal] = apart ? Wall::Surface{a[i], Vec3::UnitZ()} : wall.surface(x[i]);
-      Vec3& shear = list.shear[record];
-      Vec3& wall_force = list.force[record];
-      std::uint8_t& touching = list.touching[record];
-      if (gap >= a[i]) {
-        // Contact open: history deleted. Beads that were not touching this wall either hold
-        // zeros already (touching), so they cost a byte's load and no store.
-        if (touching) {
-          shear.setZero();
-          wall_force.setZero();
-          touching = 0;
-        }
-        continue;
-      }
-      // The wall is the contact partner j with infinite mass (physics.md, Walls).
-      ContactState c;
-      c.normal = normal;
-      c.overlap = a[i] - gap;
-      const double arm = lever_arm(a[i], c.overlap);
-      c.relative_velocity = v[i] - wall.velocity - arm * w[i].cross(normal);
-      c.hertz_diameter = 2.0 * a[i];
-      c.effective_mass = m[i];
-      const ContactForce fw = hertz_history_force(wall_law[k], c, shear, dt);
-      shear = fw.shear;
-      wall_force = fw.normal_force + fw.tangential_force;
-      touching = 1;
-      f += wall_force;
-      t += (-arm * normal).cross(fw.tangential_force);
-    }
-    particles_.force[i] = f;
-    particles_.torque[i] = t;
-    if (closing_kick != 0.0) {
-      particles_.velocity[i] += (equal ? closing_kick_per_mass : closing_kick / m[i]) * f;
-      particles_.angular_velocity[i] += (equal ? closing_kick_per_inertia : closing_kick / particles_.inertia(i)) * t;
-    }
-  };
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
   // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
   // row order. 16 rows keep a batch (~40 contacts, 26 fields) in L1.
@@ -243,6 +184,78 @@ void Simulation::compute_forces(double closing_kick) {
   balance_.prepare(team, blocks);
 #pragma omp parallel num_threads(static_cast<int>(team))
   {
+    // The hot loops use raw pointers, taken once by each thread: a store through a byte (touching)
+    // may alias anything, and would make the compiler load every std::vector's data pointer again
+    // after it (and the region's shared variables too, which it reaches by reference).
+    const Vec3* const x = particles_.position.data();
+    Vec3* const v = particles_.velocity.data();
+    Vec3* const w = particles_.angular_velocity.data();
+    const double* const a = particles_.radius.data();
+    const double* const m = particles_.mass.data();
+    Vec3* const force_on = particles_.force.data();
+    Vec3* const torque_on = particles_.torque.data();
+    const std::uint32_t* const row_start = pl.row_start.data();
+    const std::uint32_t* const row_end = pl.row_end.data();
+    const std::uint32_t* const partner = pl.partner.data();
+    const std::uint32_t* const incoming_start = pl.incoming_start.data();
+    const std::uint32_t* const incoming_pair = pl.incoming_pair.data();
+    const std::uint32_t* const incoming_row = pl.incoming_row.data();
+    Vec3* const pair_shear = pl.shear.data();
+    PairList::Output* const pair_output = pl.output.data();
+    std::uint8_t* const pair_touching = pl.touching.data();
+    // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
+    // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
+    // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
+    // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
+    const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
+      for (std::uint32_t q = incoming_start[i]; q < incoming_start[i + 1]; ++q) {
+        const PairList::Output& out = pair_output[incoming_pair[q]];
+        f -= out.force;
+        t -= out.partner_lever * (x[incoming_row[q]] - x[i]).cross(out.force);
+      }
+      for (std::size_t e = 0; e < enabled_count; ++e) {
+        const std::size_t k = enabled[e];
+        WallContactList& list = wall_contacts_[k];
+        const std::int32_t record = list.record_of[i];
+        if (record < 0) continue;  // too far from the wall to touch it before the next list
+        const Wall& wall = settings_.walls[k];
+        const bool apart = wall.clearly_apart(x[i], a[i]);
+        const auto [gap, normal] = apart ? Wall::Surface{a[i], Vec3::UnitZ()} : wall.surface(x[i]);
+        Vec3& shear = list.shear[record];
+        Vec3& wall_force = list.force[record];
+        std::uint8_t& touching = list.touching[record];
+        if (gap >= a[i]) {
+          // Contact open: history deleted. Beads that were not touching this wall either hold
+          // zeros already (touching), so they cost a byte's load and no store.
+          if (touching) {
+            shear.setZero();
+            wall_force.setZero();
+            touching = 0;
+          }
+          continue;
+        }
+        // The wall is the contact partner j with infinite mass (physics.md, Walls).
+        ContactState c;
+        c.normal = normal;
+        c.overlap = a[i] - gap;
+        const double arm = lever_arm(a[i], c.overlap);
+        c.relative_velocity = v[i] - wall.velocity - arm * w[i].cross(normal);
+        c.hertz_diameter = 2.0 * a[i];
+        c.effective_mass = m[i];
+        const ContactForce fw = hertz_history_force(wall_law[k], c, shear, dt);
+        shear = fw.shear;
+        wall_force = fw.normal_force + fw.tangential_force;
+        touching = 1;
+        f += wall_force;
+        t += (-arm * normal).cross(fw.tangential_force);
+      }
+      force_on[i] = f;
+      torque_on[i] = t;
+      if (closing_kick != 0.0) {
+        v[i] += (equal ? closing_kick_per_mass : closing_kick / m[i]) * f;
+        w[i] += (equal ? closing_kick_per_inertia : closing_kick / particles_.inertia(i)) * t;
+      }
+    };
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     ForceWorkspace& workspace = workspaces_[thread];
     ContactBatch& batch = workspace.batch;
@@ -262,12 +275,13 @@ void Simulation::compute_forces(double closing_kick) {
       const double started = omp_get_wtime();
       const std::size_t own_blocks_begin = balance_.begin(range), own_blocks_end = balance_.end(range);
       if (own_blocks_begin >= own_blocks_end) continue;
-      const std::uint32_t own_first_pair = pl.row_start[own_blocks_begin * kRows];
+      const std::uint32_t own_first_pair = row_start[own_blocks_begin * kRows];
       for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
         const std::size_t first = b * kRows;
         const std::size_t last = std::min(n, first + kRows);
-        const std::size_t block_pairs = pl.row_start[last] - pl.row_start[first];
+        const std::size_t block_pairs = row_start[last] - row_start[first];
         if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
+        std::uint32_t* const sifted = touching_pairs.data();
         // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
         // mispredicted every other pair, so the sift has none.
         // (Row values go into locals: the stores below could otherwise alias them.)
@@ -276,19 +290,19 @@ void Simulation::compute_forces(double closing_kick) {
           row_first[i - first] = count;
           const Vec3 x_i = x[i];
           const double a_i = a[i];
-          for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
-            const std::uint32_t j = pl.partner[k];
+          for (std::uint32_t k = row_start[i]; k < row_end[i]; ++k) {
+            const std::uint32_t j = partner[k];
             const double contact = a_i + a[j];
             const bool touches = (x_i - x[j]).squaredNorm() < contact * contact;
-            touching_pairs[count] = k;
+            sifted[count] = k;
             count += touches;
             // Contact open: history deleted. A pair that was open at the last evaluation too holds
             // zeros already (PairList::touching), so this is rare and well predicted (one integer
             // comparison: "touched then, not now").
-            if (pl.touching[k] > static_cast<std::uint8_t>(touches)) {
-              pl.shear[k].setZero();
-              pl.output[k] = PairList::Output{};
-              pl.touching[k] = 0;
+            if (pair_touching[k] > static_cast<std::uint8_t>(touches)) {
+              pair_shear[k].setZero();
+              pair_output[k] = PairList::Output{};
+              pair_touching[k] = 0;
             }
           }
         }
@@ -299,14 +313,14 @@ void Simulation::compute_forces(double closing_kick) {
           const double a_i = a[i], m_i = m[i];
           if (equal) {
             for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-              const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
-              batch.add_equal(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k]);
+              const std::uint32_t k = sifted[q], j = partner[k];
+              batch.add_equal(x_i - x[j], v_i - v[j], w_i, w[j], pair_shear[k]);
             }
             continue;
           }
           for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-            const std::uint32_t k = touching_pairs[q], j = pl.partner[k];
-            batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pl.shear[k], a_i, a[j], m_i, m[j]);
+            const std::uint32_t k = sifted[q], j = partner[k];
+            batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pair_shear[k], a_i, a[j], m_i, m[j]);
           }
         }
         batch.evaluate(law, dt);
@@ -315,21 +329,22 @@ void Simulation::compute_forces(double closing_kick) {
           Vec3 f = m[i] * g;
           Vec3 t = Vec3::Zero();
           for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-            const std::uint32_t k = touching_pairs[q];
-            const Vec3 force = out.get(kForce, q);
-            pl.shear[k] = out.get(kShear, q);
-            pl.output[k] = {force, out.scalar(kPartnerLever, q)};
-            pl.touching[k] = 1;
+            const std::uint32_t k = sifted[q];
+            const double* const c = out.contact(q);
+            const Vec3 force = ContactBatch::Columns::get(c, kForce);
+            pair_shear[k] = ContactBatch::Columns::get(c, kShear);
+            pair_output[k] = {force, c[kPartnerLever * kContactBlock]};
+            pair_touching[k] = 1;
             f += force;
-            t -= out.get(kTorqueArmRow, q);
+            t -= ContactBatch::Columns::get(c, kTorqueArmRow);
           }
           // Incoming pairs are listed in pair order, so the first is the earliest row's.
-          const std::uint32_t q0 = pl.incoming_start[i];
-          if (q0 == pl.incoming_start[i + 1] || pl.incoming_pair[q0] >= own_first_pair) {
+          const std::uint32_t q0 = incoming_start[i];
+          if (q0 == incoming_start[i + 1] || incoming_pair[q0] >= own_first_pair) {
             finish(i, f, t);
           } else {
-            particles_.force[i] = f;
-            particles_.torque[i] = t;
+            force_on[i] = f;
+            torque_on[i] = t;
             deferred.push_back(static_cast<std::uint32_t>(i));
           }
         }
@@ -339,7 +354,7 @@ void Simulation::compute_forces(double closing_kick) {
 #pragma omp barrier
     // Every row's pass 1 is done.
     const double resumed = omp_get_wtime();
-    for (const std::uint32_t i : deferred) finish(i, particles_.force[i], particles_.torque[i]);
+    for (const std::uint32_t i : deferred) finish(i, force_on[i], torque_on[i]);
     // The balance counts this thread's work on both sides of the barrier, not its wait.
     balance_.record(thread, omp_get_wtime() - resumed);
   }

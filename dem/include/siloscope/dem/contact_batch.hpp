@@ -1,6 +1,6 @@
-// The force loop's contacts in lanes: the touching pairs of a block of rows, gathered into one
-// array per field (structure of arrays), evaluated by the contact law a SIMD vector at a time, and
-// read back for the scatter. The kernel is compiled for several x86 instruction sets and chosen at
+// The force loop's contacts in lanes: the touching pairs of a block of rows, gathered into blocks
+// of 8 contacts, field by field (an array of structures of arrays), evaluated by the contact law
+// a SIMD vector at a time, and read back for the scatter. The kernel is compiled for several x86 instruction sets and chosen at
 // run time; all of them give the same bits (element-wise operations, no fused multiply-add).
 #pragma once
 
@@ -46,16 +46,25 @@ struct EqualBeads {
   double radius, mass;
 };
 
-// Evaluates contacts [0, count) of `values` (field f of contact q at values[f * stride + q]).
-// stride leaves room for a whole last vector: its spare lanes hold whatever earlier contacts left
-// (the storage is initialised once), and their results, possibly NaN, are never read.
-// With `equal` non-null, kRadius* and kMass* are not read.
+// The batch's layout: blocks of kContactBlock contacts, each block all fields of its contacts,
+// field by field (field f of contact q at values[contact_offset(q) + f * kContactBlock]). A
+// vector of up to kContactBlock lanes is one aligned load, and the force loop reaches every field
+// of a contact from one address with constant offsets (one register, not one per field).
+inline constexpr std::size_t kContactBlock = 8;  // doubles in the widest vector (AVX-512)
+inline constexpr std::size_t kContactBlockSize = kContactBlock * kContactFieldCount;  // doubles
+constexpr std::size_t contact_offset(std::size_t q) {
+  return q / kContactBlock * kContactBlockSize + q % kContactBlock;
+}
+
+// Evaluates contacts [0, count) of `values` (laid out as above). The last block's spare lanes
+// hold whatever earlier contacts left (the storage is initialised once), and their results,
+// possibly NaN, are never read. With `equal` non-null, kRadius* and kMass* are not read.
 void evaluate_contacts(KernelIsa isa, const ContactParameters& law, double dt, double* values,
-                       std::size_t stride, std::size_t count, const EqualBeads* equal = nullptr);
+                       std::size_t count, const EqualBeads* equal = nullptr);
 
 class ContactBatch {
  public:
-  static constexpr std::size_t kMaxWidth = 8;  // doubles in the widest vector (AVX-512)
+  static constexpr std::size_t kMaxWidth = kContactBlock;
 
   explicit ContactBatch(KernelIsa isa = default_kernel_isa()) : isa_(isa) {}
 
@@ -63,11 +72,8 @@ class ContactBatch {
   void reset(std::size_t contacts, const EqualBeads* equal = nullptr) {
     equal_ = equal ? *equal : EqualBeads{};
     has_equal_ = equal != nullptr;
-    const std::size_t capacity = (contacts + kMaxWidth - 1) / kMaxWidth * kMaxWidth + kMaxWidth;
-    if (capacity > stride_) {
-      stride_ = capacity;
-      values_.resize(stride_ * kContactFieldCount);
-    }
+    const std::size_t size = (contacts + kContactBlock - 1) / kContactBlock * kContactBlockSize;
+    if (size > values_.size()) values_.resize(size);
     count_ = 0;
   }
 
@@ -75,59 +81,53 @@ class ContactBatch {
   void add(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
            const Vec3& spin_partner, const Vec3& shear, double radius_row, double radius_partner,
            double mass_row, double mass_partner) {
-    const std::size_t q = count_++;
-    set(kSeparation, q, separation);
-    set(kVelocity, q, velocity);
-    set(kSpinRow, q, spin_row);
-    set(kSpinPartner, q, spin_partner);
-    set(kShear, q, shear);
-    values_[kRadiusRow * stride_ + q] = radius_row;
-    values_[kRadiusPartner * stride_ + q] = radius_partner;
-    values_[kMassRow * stride_ + q] = mass_row;
-    values_[kMassPartner * stride_ + q] = mass_partner;
+    double* c = add_equal(separation, velocity, spin_row, spin_partner, shear);
+    c[kRadiusRow * kContactBlock] = radius_row;
+    c[kRadiusPartner * kContactBlock] = radius_partner;
+    c[kMassRow * kContactBlock] = mass_row;
+    c[kMassPartner * kContactBlock] = mass_partner;
   }
-  // The same for a batch reset with EqualBeads.
-  void add_equal(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
-                 const Vec3& spin_partner, const Vec3& shear) {
-    const std::size_t q = count_++;
-    set(kSeparation, q, separation);
-    set(kVelocity, q, velocity);
-    set(kSpinRow, q, spin_row);
-    set(kSpinPartner, q, spin_partner);
-    set(kShear, q, shear);
+  // The same for a batch reset with EqualBeads; returns the contact's address.
+  double* add_equal(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
+                    const Vec3& spin_partner, const Vec3& shear) {
+    double* c = values_.data() + contact_offset(count_++);
+    set(c, kSeparation, separation);
+    set(c, kVelocity, velocity);
+    set(c, kSpinRow, spin_row);
+    set(c, kSpinPartner, spin_partner);
+    set(c, kShear, shear);
+    return c;
   }
 
   void evaluate(const ContactParameters& law, double dt) {
-    if (count_ > 0) evaluate_contacts(isa_, law, dt, values_.data(), stride_, count_, has_equal_ ? &equal_ : nullptr);
+    if (count_ > 0) evaluate_contacts(isa_, law, dt, values_.data(), count_, has_equal_ ? &equal_ : nullptr);
   }
 
-  // Read access to the results, by value (a copy of the pointer and stride, so that stores
-  // elsewhere cannot make the compiler reload them).
+  // Read access to the results, by value (a copy of the pointer, so that stores elsewhere cannot
+  // make the compiler reload it).
   struct Columns {
     const double* values;
-    std::size_t stride;
-    Vec3 get(std::size_t field, std::size_t q) const {
-      const double* v = values + field * stride + q;
-      return {v[0], v[stride], v[2 * stride]};
+    const double* contact(std::size_t q) const { return values + contact_offset(q); }
+    static Vec3 get(const double* c, std::size_t field) {
+      return {c[field * kContactBlock], c[(field + 1) * kContactBlock], c[(field + 2) * kContactBlock]};
     }
-    double scalar(std::size_t field, std::size_t q) const { return values[field * stride + q]; }
+    Vec3 get(std::size_t field, std::size_t q) const { return get(contact(q), field); }
+    double scalar(std::size_t field, std::size_t q) const { return contact(q)[field * kContactBlock]; }
   };
-  Columns columns() const { return {values_.data(), stride_}; }
+  Columns columns() const { return {values_.data()}; }
   Vec3 get(std::size_t field, std::size_t q) const { return columns().get(field, q); }
   double scalar(std::size_t field, std::size_t q) const { return columns().scalar(field, q); }
 
  private:
-  void set(std::size_t field, std::size_t q, const Vec3& value) {
-    double* v = values_.data() + field * stride_ + q;
-    v[0] = value.x();
-    v[stride_] = value.y();
-    v[2 * stride_] = value.z();
+  static void set(double* c, std::size_t field, const Vec3& value) {
+    c[field * kContactBlock] = value.x();
+    c[(field + 1) * kContactBlock] = value.y();
+    c[(field + 2) * kContactBlock] = value.z();
   }
 
   KernelIsa isa_;
   EqualBeads equal_{};
   bool has_equal_ = false;
-  std::size_t stride_ = 0;
   std::size_t count_ = 0;
   std::vector<double> values_;
 };
