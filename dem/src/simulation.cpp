@@ -174,6 +174,7 @@ void Simulation::compute_forces(double closing_kick) {
   const double closing_kick_per_mass = closing_kick / equal_mass;
   const double closing_kick_per_inertia = closing_kick / (0.4 * equal_mass * equal_radius * equal_radius);
   const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
+  const double equal_contact = equal_radius + equal_radius;  // a_i + a_j, for equal beads
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
   // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
   // row order. 16 rows keep a batch (~40 contacts, 26 fields) in L1.
@@ -282,47 +283,46 @@ void Simulation::compute_forces(double closing_kick) {
         const std::size_t block_pairs = row_start[last] - row_start[first];
         if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
         std::uint32_t* const sifted = touching_pairs.data();
-        // Half the pairs of a row touch, in no predictable order: a branch on "touching" would be
-        // mispredicted every other pair, so the sift has none.
+        // One pass per row: each pair of the contact list is tested, and a touching one goes into
+        // the batch at once. Nearly all of the list touches (2.5 of 2.6 pairs per bead on the
+        // benchmark work), so the branch is well predicted.
         // (Row values go into locals: the stores below could otherwise alias them.)
+        batch.reset(block_pairs, equal);
         std::uint32_t count = 0;
         for (std::size_t i = first; i < last; ++i) {
           row_first[i - first] = count;
-          const Vec3 x_i = x[i];
-          const double a_i = a[i];
-          for (std::uint32_t k = row_start[i]; k < row_end[i]; ++k) {
-            const std::uint32_t j = partner[k];
-            const double contact = a_i + a[j];
-            const bool touches = (x_i - x[j]).squaredNorm() < contact * contact;
-            sifted[count] = k;
-            count += touches;
-            // Contact open: history deleted. A pair that was open at the last evaluation too holds
-            // zeros already (PairList::touching), so this is rare and well predicted (one integer
-            // comparison: "touched then, not now").
-            if (pair_touching[k] > static_cast<std::uint8_t>(touches)) {
-              pair_shear[k].setZero();
-              pair_output[k] = PairList::Output{};
-              pair_touching[k] = 0;
+          const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
+          const double a_i = a[i], m_i = m[i];
+          const auto gather_row = [&](auto&& contact_distance, auto&& add) SILOSCOPE_HOT_LAMBDA {
+            for (std::uint32_t k = row_start[i]; k < row_end[i]; ++k) {
+              const std::uint32_t j = partner[k];
+              const Vec3 separation = x_i - x[j];
+              const double contact = contact_distance(j);
+              if (separation.squaredNorm() < contact * contact) {
+                sifted[count++] = k;
+                add(separation, j, k);
+              } else if (pair_touching[k]) {
+                // Contact open: history deleted. A pair that was open at the last evaluation too
+                // holds zeros already (PairList::touching), so it needs no store.
+                pair_shear[k].setZero();
+                pair_output[k] = PairList::Output{};
+                pair_touching[k] = 0;
+              }
             }
+          };
+          if (equal) {
+            gather_row([&](std::uint32_t) { return equal_contact; },
+                       [&](const Vec3& separation, std::uint32_t j, std::uint32_t k) {
+                         batch.add_equal(separation, v_i - v[j], w_i, w[j], pair_shear[k]);
+                       });
+          } else {
+            gather_row([&](std::uint32_t j) { return a_i + a[j]; },
+                       [&](const Vec3& separation, std::uint32_t j, std::uint32_t k) {
+                         batch.add(separation, v_i - v[j], w_i, w[j], pair_shear[k], a_i, a[j], m_i, m[j]);
+                       });
           }
         }
         row_first[last - first] = count;
-        batch.reset(count, equal);
-        for (std::size_t i = first; i < last; ++i) {
-          const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
-          const double a_i = a[i], m_i = m[i];
-          if (equal) {
-            for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-              const std::uint32_t k = sifted[q], j = partner[k];
-              batch.add_equal(x_i - x[j], v_i - v[j], w_i, w[j], pair_shear[k]);
-            }
-            continue;
-          }
-          for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-            const std::uint32_t k = sifted[q], j = partner[k];
-            batch.add(x_i - x[j], v_i - v[j], w_i, w[j], pair_shear[k], a_i, a[j], m_i, m[j]);
-          }
-        }
         batch.evaluate(law, dt);
         const ContactBatch::Columns out = batch.columns();
         for (std::size_t i = first; i < last; ++i) {
