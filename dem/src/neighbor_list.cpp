@@ -251,6 +251,13 @@ void NeighborList::select_contacts(const Particles& particles, double contact_sk
         if (has_output) pl.output[slot] = PairList::Output{};
         ++slot;
       }
+      // Slots past the new end hold zeros, as an open pair's do (readers stop at row_end, but a
+      // copy of a moved pair's history must not linger there).
+      for (std::uint32_t k = slot; k < pl.row_end[i]; ++k) {
+        pl.shear[k] = Vec3::Zero();
+        pl.touching[k] = 0;
+        if (has_output) pl.output[k] = PairList::Output{};
+      }
       pl.row_end[i] = slot;
     }
   }

@@ -51,9 +51,13 @@ void Simulation::rebuild_neighbors() {
   needs_rebuild_ = false;
 }
 
-double Simulation::next_contact_skin() const {
-  double top_speed_sq = 0.0;
+double Simulation::next_contact_skin() {
+  double top_speed_sq = 0.0, farthest = 0.0;
   for (const Vec3& v : particles_.velocity) top_speed_sq = std::max(top_speed_sq, v.squaredNorm());
+  for (const Vec3& x : particles_.position) farthest = std::max(farthest, x.cwiseAbs().maxCoeff());
+  // x += dt v rounds each coordinate by up to half an ulp of it, whatever v is; the list's bound
+  // adds a generous 2 ulp per step of the largest coordinate it can reach (plus the skin).
+  contact_rounding_per_step_ = 2.0 * std::numeric_limits<double>::epsilon() * (farthest + settings_.skin);
   const double widest = settings_.contact_skin_fraction * settings_.skin;
   const double covered = 2.0 * kStepsPerContactSelection * settings_.dt * std::sqrt(top_speed_sq);
   return std::clamp(covered, widest / 16.0, widest);
@@ -405,7 +409,7 @@ void Simulation::step() {
   }
   const double trigger = 0.5 * settings_.skin;
   if (max_sq > trigger * trigger) needs_rebuild_ = true;
-  contact_drift_ += dt * std::sqrt(max_speed_sq);
+  contact_drift_ += dt * std::sqrt(max_speed_sq) + contact_rounding_per_step_;
   compute_forces(half);  // and the second half kick
   time_ += dt;
   ++step_;
@@ -504,6 +508,7 @@ void Simulation::restore(const SimulationState& st) {
   time_ = st.time;
   step_ = st.step;
   if (!st.complete) {
+    neighbors_ = NeighborList{};  // no history of an earlier run's beads may be carried over
     needs_rebuild_ = true;
     forces_valid_ = false;
     return;

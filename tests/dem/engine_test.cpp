@@ -81,6 +81,16 @@ TEST(ContactList, HowTightItIsChangesNoBit) {
   EXPECT_GT(tight.contact_selection_count(), 1000);
   EXPECT_LT(tight.neighbors().pairs().contact_list_size(), loose.neighbors().pairs().contact_list_size());
   EXPECT_EQ(by_id(tight), by_id(loose));
+  // Slots past each row's contact list hold no history (a pair moved to an earlier slot when the
+  // list was selected again leaves no copy behind).
+  const PairList& pl = tight.neighbors().pairs();
+  std::size_t beyond = 0;
+  for (std::size_t i = 0; i < pl.row_count(); ++i)
+    for (std::uint32_t k = pl.row_end[i]; k < pl.row_start[i + 1]; ++k, ++beyond) {
+      EXPECT_EQ(pl.shear[k], Vec3::Zero()) << "slot " << k;
+      EXPECT_EQ(pl.touching[k], 0) << "slot " << k;
+    }
+  EXPECT_GT(beyond, 0u);
 }
 
 TEST(Engine, ResultDoesNotDependOnTheSkinOrSortingBeyondRoundOff) {

@@ -137,13 +137,15 @@ class Simulation {
   // contact_skin_fraction x skin. A tight list is cheaper to walk, and selecting it costs about a
   // tenth of a step per bead: at the benchmark's 0.16 d/tau that is 0.0016 d and 2.6 list pairs
   // per bead instead of 3.1 at skin/16.
-  double next_contact_skin() const;
+  // (Also sets contact_rounding_per_step_ for the positions now.)
+  double next_contact_skin();
   static constexpr double kStepsPerContactSelection = 50.0;
   double contact_skin_ = 0.0;  // of the contact list in use
   // A bound on how far any bead moved since the contact list was selected: the sum over steps of
   // dt max_i |v_i| (the drift's velocities). Two beads closed their gap by at most twice this, so
   // the list must be selected again before 2 contact_drift_ reaches contact_skin_.
   double contact_drift_ = 0.0;
+  double contact_rounding_per_step_ = 0.0;  // added to it per step: the drift's rounding
   // Every bead's radius and mass when they are all the same: the force loop and the kicks then
   // use these, and no division per bead (the same bits as per-bead values).
   std::optional<EqualBeads> equal_beads_;
