@@ -390,16 +390,33 @@ void Simulation::step() {
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     const auto members = static_cast<std::size_t>(omp_get_num_threads());
+    // Raw pointers, taken by each thread (as in compute_forces: no reloads of the vectors'
+    // data pointers per bead).
+    Vec3* const x = p.position.data();
+    Vec3* const v = p.velocity.data();
+    Vec3* const w = p.angular_velocity.data();
+    const Vec3* const f = p.force.data();
+    const Vec3* const t = p.torque.data();
+    const Vec3* const x_build = position_at_build_.data();
+    const auto kick_and_drift = [&](std::size_t begin, std::size_t end, auto&& inverse_mass,
+                                    auto&& inverse_inertia) SILOSCOPE_HOT_LAMBDA {
+      for (std::size_t i = begin; i < end; ++i) {
+        v[i] += half * inverse_mass(i) * f[i];
+        w[i] += half * inverse_inertia(i) * t[i];
+        x[i] += dt * v[i];
+        max_speed_sq = std::max(max_speed_sq, v[i].squaredNorm());
+        max_sq = std::max(max_sq, (x[i] - x_build[i]).squaredNorm());
+      }
+    };
     for (std::size_t range = thread; range < team; range += members) {
+      const std::size_t begin = balance_.begin(range) * kRowsPerBlock;
       const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
-      for (std::size_t i = balance_.begin(range) * kRowsPerBlock; i < end; ++i) {
-        const double inv_m = equal ? equal_inverse_mass : 1.0 / p.mass[i];
-        const double inv_i = equal ? equal_inverse_inertia : 1.0 / p.inertia(i);
-        p.velocity[i] += half * inv_m * p.force[i];
-        p.angular_velocity[i] += half * inv_i * p.torque[i];
-        p.position[i] += dt * p.velocity[i];
-        max_speed_sq = std::max(max_speed_sq, p.velocity[i].squaredNorm());
-        max_sq = std::max(max_sq, (p.position[i] - position_at_build_[i]).squaredNorm());
+      if (equal) {
+        kick_and_drift(begin, end, [&](std::size_t) { return equal_inverse_mass; },
+                       [&](std::size_t) { return equal_inverse_inertia; });
+      } else {
+        kick_and_drift(begin, end, [&](std::size_t i) { return 1.0 / p.mass[i]; },
+                       [&](std::size_t i) { return 1.0 / p.inertia(i); });
       }
     }
   }
