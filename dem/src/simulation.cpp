@@ -212,6 +212,8 @@ void Simulation::compute_forces(double closing_kick) {
     // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
     // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
     // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
+    std::array<const std::int32_t*, kWallCount> wall_record_of{};  // of the enabled walls, in order
+    for (std::size_t e = 0; e < enabled_count; ++e) wall_record_of[e] = wall_contacts_[enabled[e]].record_of.data();
     const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
       for (std::uint32_t q = incoming_start[i]; q < incoming_start[i + 1]; ++q) {
         const PairList::Output& out = pair_output[incoming_pair[q]];
@@ -219,10 +221,10 @@ void Simulation::compute_forces(double closing_kick) {
         t -= out.partner_lever * (x[incoming_row[q]] - x[i]).cross(out.force);
       }
       for (std::size_t e = 0; e < enabled_count; ++e) {
+        const std::int32_t record = wall_record_of[e][i];
+        if (record < 0) continue;  // too far from the wall to touch it before the next list
         const std::size_t k = enabled[e];
         WallContactList& list = wall_contacts_[k];
-        const std::int32_t record = list.record_of[i];
-        if (record < 0) continue;  // too far from the wall to touch it before the next list
         const Wall& wall = settings_.walls[k];
         const bool apart = wall.clearly_apart(x[i], a[i]);
         const auto [gap, normal] = apart ? Wall::Surface{a[i], Vec3::UnitZ()} : wall.surface(x[i]);
