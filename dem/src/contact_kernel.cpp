@@ -21,58 +21,60 @@ static_assert(kContactBlock % Lane::size() == 0);
 [[gnu::flatten]] void SILOSCOPE_KERNEL_FUNCTION(const ContactParameters& law, double dt,
                                                 double* values, std::size_t count,
                                                 const EqualBeads* equal) {
-  // Lanes q .. q + Lane::size() - 1 lie in one block (Lane::size() divides kContactBlock).
-  const auto load = [&](std::size_t f, std::size_t q) {
-    return Lane(values + contact_offset(q) + f * kContactBlock, stdx::element_aligned);
+  // `at` is the first of Lane::size() contacts of one block (Lane::size() divides kContactBlock):
+  // field f of them is one vector at at + f kContactBlock.
+  const auto load = [](std::size_t f, const double* at) {
+    return Lane(at + f * kContactBlock, stdx::element_aligned);
   };
-  const auto load3 = [&](std::size_t f, std::size_t q) {
-    return Triple<Lane>{load(f, q), load(f + 1, q), load(f + 2, q)};
+  const auto load3 = [&](std::size_t f, const double* at) {
+    return Triple<Lane>{load(f, at), load(f + 1, at), load(f + 2, at)};
   };
-  const auto store = [&](std::size_t f, std::size_t q, const Lane& value) {
-    value.copy_to(values + contact_offset(q) + f * kContactBlock, stdx::element_aligned);
+  const auto store = [](std::size_t f, double* at, const Lane& value) {
+    value.copy_to(at + f * kContactBlock, stdx::element_aligned);
   };
-  const auto store3 = [&](std::size_t f, std::size_t q, const Triple<Lane>& value) {
-    store(f, q, value.x);
-    store(f + 1, q, value.y);
-    store(f + 2, q, value.z);
+  const auto store3 = [&](std::size_t f, double* at, const Triple<Lane>& value) {
+    store(f, at, value.x);
+    store(f + 1, at, value.y);
+    store(f + 2, at, value.z);
   };
   struct Sizes {
     Lane a_i, a_j, effective_mass;
   };
-  // `sizes(q)` gives the radii and effective mass of the vector at q: loaded, or for equal beads
+  // `sizes(at)` gives the radii and effective mass of the vector at `at`: loaded, or for equal beads
   // the same lanes every time (m m / (m + m) rounds as m_i m_j / (m_i + m_j) does for equal ones).
   const auto evaluate_all = [&](auto&& sizes) {
     for (std::size_t q = 0; q < count; q += Lane::size()) {
-      const Triple<Lane> d = load3(kSeparation, q);
+      double* const at = values + contact_offset(q);
+      const Triple<Lane> d = load3(kSeparation, at);
       const Lane r = sqrt(dot(d, d));
-      const auto [a_i, a_j, effective_mass] = sizes(q);
+      const auto [a_i, a_j, effective_mass] = sizes(at);
       const Lane contact = a_i + a_j;
       ContactLanes<Lane> c;
       c.normal = d / r;
       c.overlap = contact - r;
       const Lane h = Lane(0.5) * c.overlap;
-      const Triple<Lane> arm_spin = (a_i - h) * load3(kSpinRow, q) + (a_j - h) * load3(kSpinPartner, q);
-      c.relative_velocity = load3(kVelocity, q) - cross(arm_spin, c.normal);
+      const Triple<Lane> arm_spin = (a_i - h) * load3(kSpinRow, at) + (a_j - h) * load3(kSpinPartner, at);
+      c.relative_velocity = load3(kVelocity, at) - cross(arm_spin, c.normal);
       c.hertz_diameter = contact;  // the mean diameter; d for equal beads
       c.effective_mass = effective_mass;
-      const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(kShear, q), dt);
+      const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(kShear, at), dt);
       // Torques about each centre with the contact point mid-overlap (lever_arm): on i
       // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
       const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
-      store3(kShear, q, cf.shear);
-      store3(kForce, q, cf.normal_force + cf.tangential_force);
-      store(kPartnerLever, q, (a_j - h) / r);
-      store3(kTorqueArmRow, q, (a_i - h) * torque_axis);
+      store3(kShear, at, cf.shear);
+      store3(kForce, at, cf.normal_force + cf.tangential_force);
+      store(kPartnerLever, at, (a_j - h) / r);
+      store3(kTorqueArmRow, at, (a_i - h) * torque_axis);
     }
   };
   if (equal) {
     const Lane a(equal->radius), m(equal->mass);
     const Sizes same{a, a, m * m / (m + m)};
-    evaluate_all([&](std::size_t) { return same; });
+    evaluate_all([&](const double*) { return same; });
   } else {
-    evaluate_all([&](std::size_t q) {
-      const Lane m_i = load(kMassRow, q), m_j = load(kMassPartner, q);
-      return Sizes{load(kRadiusRow, q), load(kRadiusPartner, q), m_i * m_j / (m_i + m_j)};
+    evaluate_all([&](const double* at) {
+      const Lane m_i = load(kMassRow, at), m_j = load(kMassPartner, at);
+      return Sizes{load(kRadiusRow, at), load(kRadiusPartner, at), m_i * m_j / (m_i + m_j)};
     });
   }
 }
