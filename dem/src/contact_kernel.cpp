@@ -63,7 +63,9 @@ static_assert(kContactBlock % Lane::size() == 0);
       const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
       store3(kShear, at, cf.shear);
       store3(kForce, at, cf.normal_force + cf.tangential_force);
-      store(kPartnerLever, at, (a_j - h) / r);
+      // On j: -(a_j - h) n x F_t, formed as the gather did from the positions, (a_j - h)/r
+      // (x_i - x_j) x F (n x F = n x F_t), so that it rounds as before.
+      store3(kTorquePartner, at, ((a_j - h) / r) * cross(d, cf.normal_force + cf.tangential_force));
       store3(kTorqueArmRow, at, (a_i - h) * torque_axis);
     }
   };

@@ -171,7 +171,6 @@ void NeighborList::build(const Particles& particles, double skin,
   const std::size_t total = next.row_start[n];
   next.partner.resize(total);
   next.shear.assign(total, Vec3::Zero());
-  next.output.assign(total, PairList::Output{});
   next.touching.assign(total, 0);
 
   // Rows of the carried contacts, for the merge below.
@@ -219,8 +218,6 @@ void NeighborList::select_contacts(const Particles& particles, double contact_sk
   if (particles.size() != n) throw std::logic_error("select_contacts: the particles changed since the build");
   const auto& x = particles.position;
   const auto& a = particles.radius;
-  // After release_pair_results there are no results to clear (the next evaluation assigns them).
-  const bool has_output = pl.output.size() == pl.pair_count();
   struct Carried {
     std::uint32_t partner;
     std::uint8_t touching;
@@ -248,7 +245,6 @@ void NeighborList::select_contacts(const Particles& particles, double contact_sk
         pl.partner[slot] = j;
         pl.shear[slot] = kept ? carried[c].shear : Vec3::Zero();
         pl.touching[slot] = kept ? carried[c].touching : 0;
-        if (has_output) pl.output[slot] = PairList::Output{};
         ++slot;
       }
       // Slots past the new end hold zeros, as an open pair's do (readers stop at row_end, but a
@@ -256,7 +252,6 @@ void NeighborList::select_contacts(const Particles& particles, double contact_sk
       for (std::uint32_t k = slot; k < pl.row_end[i]; ++k) {
         pl.shear[k] = Vec3::Zero();
         pl.touching[k] = 0;
-        if (has_output) pl.output[k] = PairList::Output{};
       }
       pl.row_end[i] = slot;
     }
@@ -274,14 +269,22 @@ void NeighborList::build_incoming() {
     for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) ++pl.incoming_start[pl.partner[k] + 1];
   for (std::size_t i = 0; i < n; ++i) pl.incoming_start[i + 1] += pl.incoming_start[i];
   const std::size_t total = pl.incoming_start[n];
-  pl.incoming_pair.resize(total);
-  pl.incoming_row.resize(total);
+  // A list that grew gets new arrays with the old ones freed first (assign would hold both at
+  // once: the run's memory peak).
+  const auto fill_with = [total](auto& values, const auto& value) {
+    if (total > values.capacity()) std::decay_t<decltype(values)>().swap(values);
+    values.assign(total, value);
+  };
+  fill_with(pl.incoming_pair, 0u);
+  pl.output_of.resize(pl.pair_count());
+  // The results start at zero (an open pair's); the next evaluation writes the touching ones.
+  fill_with(pl.output, PairList::Output{});
   std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
       const std::uint32_t q = fill[pl.partner[k]]++;
       pl.incoming_pair[q] = k;
-      pl.incoming_row[q] = i;
+      pl.output_of[k] = q;
     }
   }
 }

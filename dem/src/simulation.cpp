@@ -151,7 +151,7 @@ void Simulation::compute_forces(double closing_kick) {
   PairList& pl = neighbors_.pairs();
   // Released after a run (release_pair_results): a pair open now reads zeros, a touching one
   // writes its result before any gather reads it.
-  if (pl.output.size() != pl.pair_count()) pl.output.assign(pl.pair_count(), PairList::Output{});
+  if (pl.output.size() != pl.contact_list_size()) pl.output.assign(pl.contact_list_size(), PairList::Output{});
   // Pass 1: every pair once, results stored with the pair for the partner j (no two threads write
   // one place); the row's own side (gravity, then the forces on i in row order) is summed here.
   const Vec3 g = settings_.gravity;
@@ -204,7 +204,7 @@ void Simulation::compute_forces(double closing_kick) {
     const std::uint32_t* const partner = pl.partner.data();
     const std::uint32_t* const incoming_start = pl.incoming_start.data();
     const std::uint32_t* const incoming_pair = pl.incoming_pair.data();
-    const std::uint32_t* const incoming_row = pl.incoming_row.data();
+    const std::uint32_t* const output_of = pl.output_of.data();
     Vec3* const pair_shear = pl.shear.data();
     PairList::Output* const pair_output = pl.output.data();
     std::uint8_t* const pair_touching = pl.touching.data();
@@ -216,9 +216,8 @@ void Simulation::compute_forces(double closing_kick) {
     for (std::size_t e = 0; e < enabled_count; ++e) wall_record_of[e] = wall_contacts_[enabled[e]].record_of.data();
     const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
       for (std::uint32_t q = incoming_start[i]; q < incoming_start[i + 1]; ++q) {
-        const PairList::Output& out = pair_output[incoming_pair[q]];
-        f -= out.force;
-        t -= out.partner_lever * (x[incoming_row[q]] - x[i]).cross(out.force);
+        f -= pair_output[q].force;
+        t -= pair_output[q].partner_torque;
       }
       for (std::size_t e = 0; e < enabled_count; ++e) {
         const std::int32_t record = wall_record_of[e][i];
@@ -311,7 +310,7 @@ void Simulation::compute_forces(double closing_kick) {
                 // Contact open: history deleted. A pair that was open at the last evaluation too
                 // holds zeros already (PairList::touching), so it needs no store.
                 pair_shear[k].setZero();
-                pair_output[k] = PairList::Output{};
+                pair_output[output_of[k]] = PairList::Output{};
                 pair_touching[k] = 0;
               }
             }
@@ -339,7 +338,7 @@ void Simulation::compute_forces(double closing_kick) {
             const double* const c = out.contact(q);
             const Vec3 force = ContactBatch::Columns::get(c, kForce);
             pair_shear[k] = ContactBatch::Columns::get(c, kShear);
-            pair_output[k] = {force, c[kPartnerLever * kContactBlock]};
+            pair_output[output_of[k]] = {force, ContactBatch::Columns::get(c, kTorquePartner)};
             pair_touching[k] = 1;
             f += force;
             t -= ContactBatch::Columns::get(c, kTorqueArmRow);

@@ -190,9 +190,11 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   ASSERT_GT(pl.pair_count(), 0u);
   for (std::size_t k = 0; k < pl.pair_count(); ++k) {
     EXPECT_EQ(pl.shear[k], Vec3::Zero());
-    EXPECT_EQ(pl.output[k].force, Vec3::Zero());
-    EXPECT_EQ(pl.output[k].partner_lever, 0.0);
     EXPECT_EQ(pl.touching[k], 0);
+  }
+  for (const PairList::Output& out : pl.output) {  // if the pair is still in the contact list
+    EXPECT_EQ(out.force, Vec3::Zero());
+    EXPECT_EQ(out.partner_torque, Vec3::Zero());
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_GT(p.position[i].z(), 0.5);

@@ -44,7 +44,7 @@ std::vector<Contact> random_contacts(int count) {
 // The force loop's contact geometry, written out with Eigen, then the scalar law.
 struct Expected {
   Vec3 force, shear, torque_on_partner, torque_arm_row;
-  double partner_lever;
+  double partner_lever;  // (a_j - h)/r
   bool sliding;
 };
 Expected scalar_law(const ContactParameters& law, const Contact& p, double dt) {
@@ -94,9 +94,11 @@ TEST(ContactBatch, EveryInstructionSetGivesTheScalarLawsBits) {
         EXPECT_EQ(batch.get(kShear, q)[axis], e.shear[axis]) << "contact " << q;
         EXPECT_EQ(batch.get(kTorqueArmRow, q)[axis], e.torque_arm_row[axis]) << "contact " << q;
       }
-      EXPECT_EQ(batch.scalar(kPartnerLever, q), e.partner_lever) << "contact " << q;
-      // The gather's torque on j, lever (x_i - x_j) x F, is (a_j - h) n x F_t up to rounding.
-      const Vec3 torque_on_partner = batch.scalar(kPartnerLever, q) * contacts[q].separation.cross(batch.get(kForce, q));
+      // The torque on j (with its sign changed) as lever (x_i - x_j) x F, bit for bit as written
+      // with Eigen, and (a_j - h) n x F_t up to rounding.
+      const Vec3 torque_on_partner = e.partner_lever * contacts[q].separation.cross(e.force);
+      for (int axis = 0; axis < 3; ++axis)
+        EXPECT_EQ(batch.get(kTorquePartner, q)[axis], torque_on_partner[axis]) << "contact " << q;
       EXPECT_LT((torque_on_partner - e.torque_on_partner).norm(), 1e-12 * (1.0 + e.torque_on_partner.norm()))
           << "contact " << q;
     }
@@ -154,7 +156,8 @@ TEST(ContactBatch, EqualBeadsWithoutSizesGiveTheSameBits) {
         EXPECT_EQ(unsized.get(kShear, q)[axis], sized.get(kShear, q)[axis]) << "contact " << q;
         EXPECT_EQ(unsized.get(kTorqueArmRow, q)[axis], sized.get(kTorqueArmRow, q)[axis]) << "contact " << q;
       }
-      EXPECT_EQ(unsized.scalar(kPartnerLever, q), sized.scalar(kPartnerLever, q)) << "contact " << q;
+      for (int axis = 0; axis < 3; ++axis)
+        EXPECT_EQ(unsized.get(kTorquePartner, q)[axis], sized.get(kTorquePartner, q)[axis]) << "contact " << q;
       // And the results are not trivially equal: every contact here touches and pushes.
       EXPECT_GT(sized.get(kForce, q).norm(), 0.0) << "contact " << q;
     }

@@ -34,9 +34,9 @@ enum ContactField : std::size_t {
   kMassRow = 17,          // in: m_i
   kMassPartner = 18,      // in: m_j
   kForce = 19,            // out: force on i
-  kPartnerLever = 22,     // out: (a_j - h)/r (h = delta/2): the torque on j is minus it times (x_i - x_j) x F
-  kTorqueArmRow = 23,     // out: (a_i - h) n x F_t; the torque on i is minus it
-  kContactFieldCount = 26
+  kTorquePartner = 22,    // out: (a_j - h)/r (x_i - x_j) x F, h = delta/2; the torque on j is minus it
+  kTorqueArmRow = 25,     // out: (a_i - h) n x F_t; the torque on i is minus it
+  kContactFieldCount = 28
 };
 
 // Beads all of one radius and mass (the paper's monodisperse packings): a batch then carries no

@@ -38,21 +38,22 @@ struct PairList {
   std::vector<std::uint32_t> row_end;    // size N: the end of row i's contact list
   std::vector<std::uint32_t> partner;    // per slot of the contact list
   std::vector<Vec3> shear;        // Delta s_t of i relative to j; zero when not in contact
-  // What the last evaluation left for the gather, half a cache line each: the force F on i (on
-  // j: minus it) and the lever (a_j - h)/r, h = delta/2, that gives the torque on j as
-  // -(a_j - h) n x F_t = -lever (x_i - x_j) x F (n x F = n x F_t), from positions j has anyway.
-  struct alignas(32) Output {
+  // The contact list seen from j: for each particle the slots where it is the partner, ascending
+  // (entries [incoming_start[j], incoming_start[j + 1])).
+  std::vector<std::uint32_t> incoming_start;
+  std::vector<std::uint32_t> incoming_pair;
+  // What the last evaluation left for j, in j's incoming order (so that j's gather reads its
+  // entries one after the other): the force F on i (on j: minus it) and the torque on j with its
+  // sign changed, (a_j - h)/r (x_i - x_j) x F, h = delta/2 (= (a_j - h) n x F_t).
+  struct Output {
     Vec3 force = Vec3::Zero();
-    double partner_lever = 0.0;
+    Vec3 partner_torque = Vec3::Zero();
   };
   std::vector<Output> output;
+  std::vector<std::uint32_t> output_of;  // per slot of the contact list: its entry in `output`
   // 1 while the pair touched at the last evaluation; 0 means its shear and output are all zero
   // (so an open pair that stays open needs no store).
   std::vector<std::uint8_t> touching;
-  // The contact list seen from j: for each particle the slots where it is the partner, ascending.
-  std::vector<std::uint32_t> incoming_start;
-  std::vector<std::uint32_t> incoming_pair;
-  std::vector<std::uint32_t> incoming_row;  // the row i of each incoming pair
 
   std::size_t pair_count() const { return partner.size(); }  // slots
   std::size_t row_count() const { return row_end.size(); }

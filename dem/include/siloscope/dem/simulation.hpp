@@ -209,7 +209,7 @@ void Simulation::for_each_wall_force(WallKind kind, Visitor&& visit) const {
 template <class Visitor>
 void Simulation::for_each_pair_contact(Visitor&& visit) const {
   const PairList& pl = neighbors_.pairs();
-  if (pl.output.size() != pl.pair_count())
+  if (pl.output.size() != pl.contact_list_size())
     throw std::logic_error("pair contacts measured after release_pair_results(): step first");
   const auto& x = particles_.position;
   const auto& a = particles_.radius;
@@ -220,8 +220,9 @@ void Simulation::for_each_pair_contact(Visitor&& visit) const {
       const Vec3 d = x[i] - x[j];
       const double r = d.norm();
       const double overlap = a[i] + a[j] - r;
-      if (overlap <= 0.0 || pl.output[k].force.squaredNorm() == 0.0) continue;
-      visit(PairContactView{static_cast<std::uint32_t>(i), j, d / r, overlap, pl.output[k].force});
+      const Vec3& force = pl.output[pl.output_of[k]].force;
+      if (overlap <= 0.0 || force.squaredNorm() == 0.0) continue;
+      visit(PairContactView{static_cast<std::uint32_t>(i), j, d / r, overlap, force});
     }
   }
 }
