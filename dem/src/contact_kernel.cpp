@@ -22,15 +22,16 @@ static_assert(kContactBlock % Lane::size() == 0);
                                                 double* values, std::size_t count,
                                                 const EqualBeads* equal) {
   // `at` is the first of Lane::size() contacts of one block (Lane::size() divides kContactBlock):
-  // field f of them is one vector at at + f kContactBlock.
+  // field f of them is one vector at at + f kContactBlock, aligned (the blocks start on cache
+  // lines, and a vector starts at a multiple of its width within its block).
   const auto load = [](std::size_t f, const double* at) {
-    return Lane(at + f * kContactBlock, stdx::element_aligned);
+    return Lane(at + f * kContactBlock, stdx::vector_aligned);
   };
   const auto load3 = [&](std::size_t f, const double* at) {
     return Triple<Lane>{load(f, at), load(f + 1, at), load(f + 2, at)};
   };
   const auto store = [](std::size_t f, double* at, const Lane& value) {
-    value.copy_to(at + f * kContactBlock, stdx::element_aligned);
+    value.copy_to(at + f * kContactBlock, stdx::vector_aligned);
   };
   const auto store3 = [&](std::size_t f, double* at, const Triple<Lane>& value) {
     store(f, at, value.x);

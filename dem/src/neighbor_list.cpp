@@ -276,7 +276,7 @@ void NeighborList::build_incoming() {
     values.assign(total, value);
   };
   fill_with(pl.incoming_pair, 0u);
-  pl.output_of.resize(pl.pair_count());
+  pl.output_of.assign(pl.pair_count(), std::numeric_limits<std::uint32_t>::max());
   // The results start at zero (an open pair's); the next evaluation writes the touching ones.
   fill_with(pl.output, PairList::Output{});
   std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);

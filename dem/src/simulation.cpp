@@ -152,8 +152,9 @@ void Simulation::compute_forces(double closing_kick) {
   // Released after a run (release_pair_results): a pair open now reads zeros, a touching one
   // writes its result before any gather reads it.
   if (pl.output.size() != pl.contact_list_size()) pl.output.assign(pl.contact_list_size(), PairList::Output{});
-  // Pass 1: every pair once, results stored with the pair for the partner j (no two threads write
-  // one place); the row's own side (gravity, then the forces on i in row order) is summed here.
+  // Pass 1: every pair once, its results stored at its entry in the partner j's incoming list (no
+  // two threads write one place); the row's own side (gravity, then the forces on i in row order)
+  // is summed here.
   const Vec3 g = settings_.gravity;
   std::array<ContactParameters, kWallCount> wall_law;
   std::array<std::size_t, kWallCount> enabled{};
@@ -179,9 +180,9 @@ void Simulation::compute_forces(double closing_kick) {
   const double closing_kick_per_inertia = closing_kick / (0.4 * equal_mass * equal_radius * equal_radius);
   const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
   const double equal_contact = equal_radius + equal_radius;  // a_i + a_j, for equal beads
-  // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are sifted out,
-  // gathered into lanes (ContactBatch), evaluated a SIMD vector at a time, and scattered back in
-  // row order. 16 rows keep a batch (~40 contacts, 26 fields) in L1.
+  // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are gathered into
+  // lanes (ContactBatch) as each row is tested, evaluated a SIMD vector at a time, and scattered
+  // back in row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
   constexpr std::size_t kRows = kRowsPerBlock;
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const auto team = static_cast<std::size_t>(omp_get_max_threads());

@@ -173,16 +173,31 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   // A third bead that hits the floor obliquely and leaves it.
   sim.add_particle(Vec3(3, 0, 0.52), Vec3(0.4, 0, -0.5), 0.5, 1.0);
   bool pair_touched = false, floor_touched = false;
+  int open_in_list = 0;  // steps at which the pair was open but still in the contact list
   for (int step = 0; step < 20000; ++step) {
     sim.step();
     const PairList& pl = sim.neighbors().pairs();
+    const Particles& p = sim.particles();
     for (std::size_t k = 0; k < pl.pair_count(); ++k)
       pair_touched = pair_touched || pl.shear[k].squaredNorm() > 0.0;
+    // The step's evaluation saw these positions: an open pair of the contact list holds nothing.
+    for (std::size_t i = 0; i < pl.row_count(); ++i) {
+      for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
+        const std::uint32_t j = pl.partner[k];
+        if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j]) continue;
+        ++open_in_list;
+        EXPECT_EQ(pl.shear[k], Vec3::Zero()) << "step " << step;
+        EXPECT_EQ(pl.touching[k], 0) << "step " << step;
+        EXPECT_EQ(pl.output[pl.output_of[k]].force, Vec3::Zero()) << "step " << step;
+        EXPECT_EQ(pl.output[pl.output_of[k]].partner_torque, Vec3::Zero()) << "step " << step;
+      }
+    }
     for (std::size_t i = 0; i < sim.particles().size(); ++i)
       floor_touched = floor_touched || sim.wall_shear_on(WallKind::kFloor, i).squaredNorm() > 0.0;
   }
   ASSERT_TRUE(pair_touched);
   ASSERT_TRUE(floor_touched);
+  ASSERT_GT(open_in_list, 0);
   // All three are apart now (no gravity): nothing may remain of either contact.
   const Particles& p = sim.particles();
   ASSERT_GT((p.position[0] - p.position[1]).norm(), 1.0);
@@ -191,10 +206,6 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   for (std::size_t k = 0; k < pl.pair_count(); ++k) {
     EXPECT_EQ(pl.shear[k], Vec3::Zero());
     EXPECT_EQ(pl.touching[k], 0);
-  }
-  for (const PairList::Output& out : pl.output) {  // if the pair is still in the contact list
-    EXPECT_EQ(out.force, Vec3::Zero());
-    EXPECT_EQ(out.partner_torque, Vec3::Zero());
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_GT(p.position[i].z(), 0.5);

@@ -1,7 +1,8 @@
 // The force loop's contacts in lanes: the touching pairs of a block of rows, gathered into blocks
 // of 8 contacts, field by field (an array of structures of arrays), evaluated by the contact law
-// a SIMD vector at a time, and read back for the scatter. The kernel is compiled for several x86 instruction sets and chosen at
-// run time; all of them give the same bits (element-wise operations, no fused multiply-add).
+// a SIMD vector at a time, and read back for the scatter. The kernel is compiled for several x86
+// instruction sets and chosen at run time; all of them give the same bits (element-wise
+// operations, no fused multiply-add).
 #pragma once
 
 #include <cstdint>
@@ -47,9 +48,10 @@ struct EqualBeads {
 };
 
 // The batch's layout: blocks of kContactBlock contacts, each block all fields of its contacts,
-// field by field (field f of contact q at values[contact_offset(q) + f * kContactBlock]). A
-// vector of up to kContactBlock lanes is one aligned load, and the force loop reaches every field
-// of a contact from one address with constant offsets (one register, not one per field).
+// field by field (field f of contact q at values[contact_offset(q) + f * kContactBlock]). The
+// blocks start on cache lines, so a vector of up to kContactBlock lanes is one aligned load, and
+// the force loop reaches every field of a contact from one address with constant offsets (one
+// register, not one per field).
 inline constexpr std::size_t kContactBlock = 8;  // doubles in the widest vector (AVX-512)
 inline constexpr std::size_t kContactBlockSize = kContactBlock * kContactFieldCount;  // doubles
 constexpr std::size_t contact_offset(std::size_t q) {
@@ -68,12 +70,14 @@ class ContactBatch {
 
   explicit ContactBatch(KernelIsa isa = default_kernel_isa()) : isa_(isa) {}
 
-  // Room for `contacts`, cleared; with `equal`, the contacts are added with add_equal.
+  // Room for `contacts`, and the count back at zero; with `equal`, the contacts are added with
+  // add_equal.
   void reset(std::size_t contacts, const EqualBeads* equal = nullptr) {
     equal_ = equal ? *equal : EqualBeads{};
     has_equal_ = equal != nullptr;
-    const std::size_t size = (contacts + kContactBlock - 1) / kContactBlock * kContactBlockSize;
-    if (size > values_.size()) values_.resize(size);
+    const std::size_t blocks = (contacts + kContactBlock - 1) / kContactBlock;
+    if (blocks > blocks_.size()) blocks_.resize(blocks);
+    base_ = blocks_.empty() ? nullptr : blocks_.front().values;
     count_ = 0;
   }
 
@@ -90,7 +94,7 @@ class ContactBatch {
   // The same for a batch reset with EqualBeads; returns the contact's address.
   double* add_equal(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
                     const Vec3& spin_partner, const Vec3& shear) {
-    double* c = values_.data() + contact_offset(count_++);
+    double* c = values() + contact_offset(count_++);
     set(c, kSeparation, separation);
     set(c, kVelocity, velocity);
     set(c, kSpinRow, spin_row);
@@ -100,7 +104,7 @@ class ContactBatch {
   }
 
   void evaluate(const ContactParameters& law, double dt) {
-    if (count_ > 0) evaluate_contacts(isa_, law, dt, values_.data(), count_, has_equal_ ? &equal_ : nullptr);
+    if (count_ > 0) evaluate_contacts(isa_, law, dt, values(), count_, has_equal_ ? &equal_ : nullptr);
   }
 
   // Read access to the results, by value (a copy of the pointer, so that stores elsewhere cannot
@@ -114,7 +118,7 @@ class ContactBatch {
     Vec3 get(std::size_t field, std::size_t q) const { return get(contact(q), field); }
     double scalar(std::size_t field, std::size_t q) const { return contact(q)[field * kContactBlock]; }
   };
-  Columns columns() const { return {values_.data()}; }
+  Columns columns() const { return {base_}; }
   Vec3 get(std::size_t field, std::size_t q) const { return columns().get(field, q); }
   double scalar(std::size_t field, std::size_t q) const { return columns().scalar(field, q); }
 
@@ -129,7 +133,14 @@ class ContactBatch {
   EqualBeads equal_{};
   bool has_equal_ = false;
   std::size_t count_ = 0;
-  std::vector<double> values_;
+  // One block of kContactBlock contacts, on cache lines of its own (C++17 aligned new).
+  struct alignas(64) Block {
+    double values[kContactBlockSize];
+  };
+  static_assert(sizeof(Block) == kContactBlockSize * sizeof(double));
+  double* values() { return base_; }
+  std::vector<Block> blocks_;
+  double* base_ = nullptr;  // blocks_'s first value, set by reset (so valid after it only)
 };
 
 }  // namespace siloscope::dem

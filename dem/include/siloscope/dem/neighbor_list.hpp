@@ -50,7 +50,8 @@ struct PairList {
     Vec3 partner_torque = Vec3::Zero();
   };
   std::vector<Output> output;
-  std::vector<std::uint32_t> output_of;  // per slot of the contact list: its entry in `output`
+  // Per slot: its entry in `output` (for slots past row_end, none: UINT32_MAX).
+  std::vector<std::uint32_t> output_of;
   // 1 while the pair touched at the last evaluation; 0 means its shear and output are all zero
   // (so an open pair that stays open needs no store).
   std::vector<std::uint8_t> touching;

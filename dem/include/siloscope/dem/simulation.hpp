@@ -97,7 +97,7 @@ class Simulation {
   template <class Visitor>
   void for_each_pair_contact(Visitor&& visit) const;  // throws after release_pair_results()
 
-  // Frees the pair results of the last evaluation, a third of the engine's memory, which only
+  // Frees the pair results of the last evaluation, about a fifth of the engine's memory, which only
   // for_each_pair_contact and the next step read: called once a run is over, before its output
   // is written (that is the run's memory peak otherwise). The state is untouched; the next step
   // evaluates the results again with the same bits.
