@@ -209,8 +209,8 @@ void Simulation::compute_forces(double closing_kick) {
     Vec3* const pair_shear = pl.shear.data();
     PairList::Output* const pair_output = pl.output.data();
     std::uint8_t* const pair_touching = pl.touching.data();
-    // Pass 2 for particle i, given the sums of its own row: its pairs as partner j (in pair order)
-    // and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
+    // Pass 2 for particle i, given the sums of its own row: the results of its pairs as partner j
+    // (its incoming entries, in pair order) and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
     // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
     // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
     std::array<const std::int32_t*, kWallCount> wall_record_of{};  // of the enabled walls, in order
