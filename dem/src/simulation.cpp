@@ -173,13 +173,11 @@ void Simulation::compute_forces(double closing_kick) {
     if (wall.enabled) enabled[enabled_count++] = k;
   }
   if (walls_changed) rebuild_wall_contacts(nullptr);
-  // For equal beads (Particles::inertia's expression, so the same bits as per bead).
-  const double equal_mass = equal_beads_ ? equal_beads_->mass : 1.0;
-  const double equal_radius = equal_beads_ ? equal_beads_->radius : 1.0;
-  const double closing_kick_per_mass = closing_kick / equal_mass;
-  const double closing_kick_per_inertia = closing_kick / (0.4 * equal_mass * equal_radius * equal_radius);
+  // For equal beads, shared values with the per-bead bits.
   const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
-  const double equal_contact = equal_radius + equal_radius;  // a_i + a_j, for equal beads
+  const double closing_kick_per_mass = equal ? closing_kick / equal->mass : 0.0;
+  const double closing_kick_per_inertia = equal ? closing_kick / equal->inertia() : 0.0;
+  const double equal_contact = equal ? equal->radius + equal->radius : 0.0;  // a_i + a_j
   // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are gathered into
   // lanes (ContactBatch) as each row is tested, evaluated a SIMD vector at a time, and scattered
   // back in row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
@@ -210,8 +208,8 @@ void Simulation::compute_forces(double closing_kick) {
     PairList::Output* const pair_output = pl.output.data();
     std::uint8_t* const pair_touching = pl.touching.data();
     // Pass 2 for particle i, given the sums of its own row: the results of its pairs as partner j
-    // (its incoming entries, in pair order) and its wall contacts; then, within a step, velocity Verlet's second half kick (while the
-    // bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
+    // (its incoming entries, in pair order) and its wall contacts; then, within a step, velocity
+    // Verlet's second half kick (while the bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
     // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
     std::array<const std::int32_t*, kWallCount> wall_record_of{};  // of the enabled walls, in order
     for (std::size_t e = 0; e < enabled_count; ++e) wall_record_of[e] = wall_contacts_[enabled[e]].record_of.data();
@@ -288,7 +286,7 @@ void Simulation::compute_forces(double closing_kick) {
         const std::size_t last = std::min(n, first + kRows);
         const std::size_t block_pairs = row_start[last] - row_start[first];
         if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
-        std::uint32_t* const sifted = touching_pairs.data();
+        std::uint32_t* const batched_pair = touching_pairs.data();
         // One pass per row: each pair of the contact list is tested, and a touching one goes into
         // the batch at once. Nearly all of the list touches (2.5 of 2.6 pairs per bead on the
         // benchmark work), so the branch is well predicted.
@@ -305,7 +303,7 @@ void Simulation::compute_forces(double closing_kick) {
               const Vec3 separation = x_i - x[j];
               const double contact = contact_distance(j);
               if (separation.squaredNorm() < contact * contact) {
-                sifted[count++] = k;
+                batched_pair[count++] = k;
                 add(separation, j, k);
               } else if (pair_touching[k]) {
                 // Contact open: history deleted. A pair that was open at the last evaluation too
@@ -335,7 +333,7 @@ void Simulation::compute_forces(double closing_kick) {
           Vec3 f = m[i] * g;
           Vec3 t = Vec3::Zero();
           for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-            const std::uint32_t k = sifted[q];
+            const std::uint32_t k = batched_pair[q];
             const double* const c = out.contact(q);
             const Vec3 force = ContactBatch::Columns::get(c, kForce);
             pair_shear[k] = ContactBatch::Columns::get(c, kShear);
@@ -383,11 +381,10 @@ void Simulation::step() {
   // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
   balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
-  // Equal beads: one division for all (Particles::inertia's expression: the same bits).
+  // Equal beads: one division for all (with the per-bead bits).
   const bool equal = equal_beads_.has_value();
   const double equal_inverse_mass = equal ? 1.0 / equal_beads_->mass : 0.0;
-  const double equal_inverse_inertia =
-      equal ? 1.0 / (0.4 * equal_beads_->mass * equal_beads_->radius * equal_beads_->radius) : 0.0;
+  const double equal_inverse_inertia = equal ? 1.0 / equal_beads_->inertia() : 0.0;
 #pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq, max_speed_sq)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());

@@ -45,6 +45,8 @@ enum ContactField : std::size_t {
 // bits as when every contact carries them.
 struct EqualBeads {
   double radius, mass;
+  // Particles::inertia's expression, so that the shared value has the per-bead bits.
+  double inertia() const { return 0.4 * mass * radius * radius; }
 };
 
 // The batch's layout: blocks of kContactBlock contacts, each block all fields of its contacts,

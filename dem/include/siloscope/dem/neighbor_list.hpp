@@ -31,7 +31,8 @@ struct CellGrid {
 // Verlet pairs closer than a_i + a_j + contact_skin when it was last selected, sorted by j, with
 // their partner, history and results. A pair outside it cannot touch before it is selected again
 // (Simulation selects again once the beads may have closed the gap: issue 6), so the force loop
-// and the gather skip the ~40% of Verlet pairs that are open by more than contact_skin.
+// and the gather skip the Verlet pairs open by more than contact_skin (about half of them in a
+// settled packing).
 struct PairList {
   std::vector<std::uint32_t> row_start;  // size N + 1
   std::vector<std::uint32_t> candidate;  // per slot: the Verlet pair's partner
