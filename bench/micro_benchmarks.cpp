@@ -64,12 +64,15 @@ static void BM_ContactBatch(benchmark::State& state) {
   batch.reset(kContacts);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int q = 0; q < kContacts; ++q)
+  ShearLanes history;
+  history.assign(kContacts);
+  for (int q = 0; q < kContacts; ++q) {
     batch.add(0.999 * Vec3(u(rng), u(rng), u(rng)).normalized(), 0.01 * Vec3(u(rng), u(rng), u(rng)),
-              Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)), 1e-5 * Vec3(u(rng), u(rng), 0),
-              0.5, 0.5, 1.0, 1.0);
+              Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)), 0.5, 0.5, 1.0, 1.0);
+    history.set(q, 1e-5 * Vec3(u(rng), u(rng), 0));
+  }
   for (auto _ : state) {
-    batch.evaluate(p, 1e-4);
+    batch.evaluate(p, 1e-4, history.block_at(0));
     benchmark::DoNotOptimize(batch.get(kForce, 0));
   }
   state.SetItemsProcessed(state.iterations() * kContacts);

@@ -8,10 +8,10 @@
 namespace siloscope::dem {
 
 namespace detail {
-void evaluate_contacts_baseline(const ContactParameters&, double, double*, std::size_t, const EqualBeads*);
+void evaluate_contacts_baseline(const ContactParameters&, double, double*, double*, std::size_t, const EqualBeads*);
 #ifdef SILOSCOPE_X86_KERNELS
-void evaluate_contacts_avx2(const ContactParameters&, double, double*, std::size_t, const EqualBeads*);
-void evaluate_contacts_avx512(const ContactParameters&, double, double*, std::size_t, const EqualBeads*);
+void evaluate_contacts_avx2(const ContactParameters&, double, double*, double*, std::size_t, const EqualBeads*);
+void evaluate_contacts_avx512(const ContactParameters&, double, double*, double*, std::size_t, const EqualBeads*);
 #endif
 }  // namespace detail
 
@@ -61,13 +61,13 @@ KernelIsa default_kernel_isa() {
 }
 
 void evaluate_contacts(KernelIsa isa, const ContactParameters& law, double dt, double* values,
-                       std::size_t count, const EqualBeads* equal) {
+                       double* shear, std::size_t count, const EqualBeads* equal) {
   switch (isa) {
 #ifdef SILOSCOPE_X86_KERNELS
-    case KernelIsa::kAvx512: return detail::evaluate_contacts_avx512(law, dt, values, count, equal);
-    case KernelIsa::kAvx2: return detail::evaluate_contacts_avx2(law, dt, values, count, equal);
+    case KernelIsa::kAvx512: return detail::evaluate_contacts_avx512(law, dt, values, shear, count, equal);
+    case KernelIsa::kAvx2: return detail::evaluate_contacts_avx2(law, dt, values, shear, count, equal);
 #endif
-    default: return detail::evaluate_contacts_baseline(law, dt, values, count, equal);
+    default: return detail::evaluate_contacts_baseline(law, dt, values, shear, count, equal);
   }
 }
 

@@ -19,11 +19,12 @@ static_assert(kContactBlock % Lane::size() == 0);
 }  // namespace
 
 [[gnu::flatten]] void SILOSCOPE_KERNEL_FUNCTION(const ContactParameters& law, double dt,
-                                                double* values, std::size_t count,
+                                                double* values, double* shear, std::size_t count,
                                                 const EqualBeads* equal) {
   // `at` is the first of Lane::size() contacts of one block (Lane::size() divides kContactBlock):
   // field f of them is one vector at at + f kContactBlock, aligned (the blocks start on cache
-  // lines, and a vector starts at a multiple of its width within its block).
+  // lines, and a vector starts at a multiple of its width within its block). Their histories are
+  // laid out alike (shear_offset), from `shear` on.
   const auto load = [](std::size_t f, const double* at) {
     return Lane(at + f * kContactBlock, stdx::vector_aligned);
   };
@@ -46,10 +47,20 @@ static_assert(kContactBlock % Lane::size() == 0);
   const auto evaluate_all = [&](auto&& sizes) {
     for (std::size_t q = 0; q < count; q += Lane::size()) {
       double* const at = values + contact_offset(q);
+      double* const history = shear + shear_offset(q);
       const Triple<Lane> d = load3(kSeparation, at);
-      const Lane r = sqrt(dot(d, d));
+      const Lane r_sq = dot(d, d);
+      const Lane r = sqrt(r_sq);
       const auto [a_i, a_j, effective_mass] = sizes(at);
       const Lane contact = a_i + a_j;
+      // An open pair (the force loop's test, |x_i - x_j|^2 < (a_i + a_j)^2, fails) gets zeros:
+      // no force, and its history deleted.
+      const auto touching = r_sq < contact * contact;
+      const auto or_zero = [&](const Triple<Lane>& value) {
+        const Lane zero(0.0);
+        return Triple<Lane>{choose(touching, value.x, zero), choose(touching, value.y, zero),
+                            choose(touching, value.z, zero)};
+      };
       ContactLanes<Lane> c;
       c.normal = d / r;
       c.overlap = contact - r;
@@ -58,16 +69,16 @@ static_assert(kContactBlock % Lane::size() == 0);
       c.relative_velocity = load3(kVelocity, at) - cross(arm_spin, c.normal);
       c.hertz_diameter = contact;  // the mean diameter; d for equal beads
       c.effective_mass = effective_mass;
-      const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(kShear, at), dt);
+      const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(0, history), dt);
       // Torques about each centre with the contact point mid-overlap (lever_arm): on i
       // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
       const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
-      store3(kShear, at, cf.shear);
-      store3(kForce, at, cf.normal_force + cf.tangential_force);
+      store3(0, history, or_zero(cf.shear));
+      store3(kForce, at, or_zero(cf.normal_force + cf.tangential_force));
       // On j: -(a_j - h) n x F_t, formed as the gather did from the positions, (a_j - h)/r
       // (x_i - x_j) x F (n x F = n x F_t), so that it rounds as before.
-      store3(kTorquePartner, at, ((a_j - h) / r) * cross(d, cf.normal_force + cf.tangential_force));
-      store3(kTorqueArmRow, at, (a_i - h) * torque_axis);
+      store3(kTorquePartner, at, or_zero(((a_j - h) / r) * cross(d, cf.normal_force + cf.tangential_force)));
+      store3(kTorqueArmRow, at, or_zero((a_i - h) * torque_axis));
     }
   };
   if (equal) {

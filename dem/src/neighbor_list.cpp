@@ -77,10 +77,10 @@ std::vector<CarriedContact> active_contacts(const PairList& pairs,
   // Rows exist for the particles present at the last build; ones added since have no history.
   const std::size_t rows = pairs.row_count();
   for (std::size_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_end[i]; ++k) {
-      if (pairs.shear[k].squaredNorm() == 0.0) continue;
+    for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
+      Vec3 s = pairs.shear.get(k);
+      if (s.squaredNorm() == 0.0) continue;
       std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
-      Vec3 s = pairs.shear[k];
       if (new_to_old) {
         a = old_to_new[a];
         b = old_to_new[b];
@@ -98,6 +98,14 @@ std::vector<CarriedContact> active_contacts(const PairList& pairs,
     });
   }
   return out;
+}
+
+// `values` holding `size` copies of `value`; one that must grow gets a new array with the old one
+// freed first (assign would hold both at once: a run's memory peak is set here).
+template <class Vector, class Value>
+void reassign(Vector& values, std::size_t size, const Value& value) {
+  if (size > values.capacity()) Vector().swap(values);
+  values.assign(size, value);
 }
 
 }  // namespace
@@ -169,94 +177,90 @@ void NeighborList::build(const Particles& particles, double skin,
   }
   for (std::size_t i = 0; i < n; ++i) next.row_start[i + 1] += next.row_start[i];
   const std::size_t total = next.row_start[n];
-  next.partner.resize(total);
-  next.shear.assign(total, Vec3::Zero());
-  next.touching.assign(total, 0);
-
-  // Rows of the carried contacts, for the merge below.
-  std::vector<std::uint32_t> carried_start(n + 1, 0);
-  for (const CarriedContact& c : carried) ++carried_start[c.first + 1];
-  for (std::size_t i = 0; i < n; ++i) carried_start[i + 1] += carried_start[i];
-
-  std::size_t lost = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : lost)
+  next.candidate.resize(total);
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = next.row_start[i];
-    visit(i, [&](std::uint32_t j) { next.partner[k++] = j; });
-    std::sort(next.partner.begin() + next.row_start[i], next.partner.begin() + next.row_start[i + 1]);
-    // Merge the sorted row with the sorted carried contacts of i.
-    std::uint32_t p = next.row_start[i];
-    for (std::uint32_t c = carried_start[i]; c < carried_start[i + 1]; ++c) {
-      while (p < next.row_start[i + 1] && next.partner[p] < carried[c].second) ++p;
-      if (p < next.row_start[i + 1] && next.partner[p] == carried[c].second) {
-        next.shear[p] = carried[c].shear;
-        next.touching[p] = 1;  // forces are zero until the next evaluation; the history is not
-      } else {
-        ++lost;  // cannot happen for a touching pair: it is within the cut-off
-      }
-    }
+    visit(i, [&](std::uint32_t j) { next.candidate[k++] = j; });
+    std::sort(next.candidate.begin() + next.row_start[i], next.candidate.begin() + next.row_start[i + 1]);
   }
-  if (lost > 0) {
-    throw std::logic_error("neighbour rebuild lost " + std::to_string(lost) +
-                           " contacts with history; the skin criterion was violated");
-  }
-
-  next.candidate = next.partner;
-  next.row_end.assign(next.row_start.begin() + 1, next.row_start.end());
   pairs_ = std::move(next);
   ++rebuilds_;
-  if (contact_skin < std::numeric_limits<double>::infinity()) {
-    select_contacts(particles, contact_skin);
-  } else {
-    build_incoming();
+  const std::size_t lost = select(particles, contact_skin, carried);
+  if (lost > 0) {
+    // Cannot happen for a touching pair: it is within the cut-off.
+    throw std::logic_error("neighbour rebuild lost " + std::to_string(lost) +
+                           " contacts with history; the skin criterion was violated");
   }
 }
 
 void NeighborList::select_contacts(const Particles& particles, double contact_skin) {
+  if (particles.size() != pairs_.row_count())
+    throw std::logic_error("select_contacts: the particles changed since the build");
+  // The pairs with history, copied out before the list is rewritten (in pair order, so sorted).
+  const std::vector<CarriedContact> carried = active_contacts(pairs_, nullptr, particles.size());
+  select(particles, contact_skin, carried);
+}
+
+std::size_t NeighborList::select(const Particles& particles, double contact_skin,
+                                 const std::vector<SeedContact>& carried) {
   PairList& pl = pairs_;
-  const std::size_t n = pl.row_count();
-  if (particles.size() != n) throw std::logic_error("select_contacts: the particles changed since the build");
+  const std::size_t n = pl.row_start.size() - 1;
   const auto& x = particles.position;
   const auto& a = particles.radius;
-  struct Carried {
-    std::uint32_t partner;
-    std::uint8_t touching;
-    Vec3 shear;
+  std::vector<std::uint32_t> carried_start(n + 1, 0);
+  for (const CarriedContact& c : carried) ++carried_start[c.first + 1];
+  for (std::size_t i = 0; i < n; ++i) carried_start[i + 1] += carried_start[i];
+  const auto selected = [&](const Vec3& x_i, double a_i, std::uint32_t j) {
+    const double cut = a_i + a[j] + contact_skin;
+    return (x_i - x[j]).squaredNorm() < cut * cut;
   };
-  // Rows are independent (each writes its own slots only), so any team gives the same list.
-#pragma omp parallel
-  {
-    std::vector<Carried> carried;  // row i's pairs with history, copied before the row is rewritten
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      carried.clear();
-      for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k)
-        if (pl.touching[k] || pl.shear[k] != Vec3::Zero()) carried.push_back({pl.partner[k], pl.touching[k], pl.shear[k]});
-      const Vec3 x_i = x[i];
-      const double a_i = a[i];
-      std::uint32_t slot = pl.row_start[i];
-      std::size_t c = 0;
-      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-        const std::uint32_t j = pl.candidate[k];
-        const double cut = a_i + a[j] + contact_skin;
-        if (!((x_i - x[j]).squaredNorm() < cut * cut)) continue;
-        while (c < carried.size() && carried[c].partner < j) ++c;
-        const bool kept = c < carried.size() && carried[c].partner == j;
-        pl.partner[slot] = j;
-        pl.shear[slot] = kept ? carried[c].shear : Vec3::Zero();
-        pl.touching[slot] = kept ? carried[c].touching : 0;
-        ++slot;
+  // Count, then lay out (each block of rows from a whole block of lanes on), then fill: each row
+  // is written by one thread, and the list is the same for any team.
+  pl.contact_end.assign(n, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+      count += selected(x[i], a[i], pl.candidate[k]) ? 1 : 0;
+    pl.contact_end[i] = count;
+  }
+  const auto whole_blocks = [](std::size_t c) { return (c + kContactBlock - 1) / kContactBlock * kContactBlock; };
+  pl.contact_start.assign(n + 1, 0);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % PairList::kRowsPerBlock == 0) total = whole_blocks(total);
+    if (total + pl.contact_end[i] >= (std::size_t{1} << 32)) throw std::length_error("too many contacts for 32-bit indices");
+    pl.contact_start[i] = static_cast<std::uint32_t>(total);
+    total += pl.contact_end[i];
+    pl.contact_end[i] = static_cast<std::uint32_t>(total);
+  }
+  total = whole_blocks(total);
+  pl.contact_start[n] = static_cast<std::uint32_t>(total);
+  reassign(pl.partner, total, 0u);
+  pl.shear.assign(total);
+  std::size_t lost = 0;
+#pragma omp parallel for schedule(static) reduction(+ : lost)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 x_i = x[i];
+    const double a_i = a[i];
+    std::uint32_t c = pl.contact_start[i];
+    std::uint32_t h = carried_start[i];  // merged with the row (both sorted by partner)
+    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = pl.candidate[k];
+      for (; h < carried_start[i + 1] && carried[h].second < j; ++h) ++lost;
+      const bool has_history = h < carried_start[i + 1] && carried[h].second == j;
+      if (selected(x_i, a_i, j)) {
+        pl.partner[c] = j;
+        if (has_history) pl.shear.set(c, carried[h].shear);
+        ++c;
       }
-      // Slots past the new end hold zeros, as an open pair's do (readers stop at row_end, but a
-      // copy of a moved pair's history must not linger there).
-      for (std::uint32_t k = slot; k < pl.row_end[i]; ++k) {
-        pl.shear[k] = Vec3::Zero();
-        pl.touching[k] = 0;
-      }
-      pl.row_end[i] = slot;
+      h += has_history ? 1 : 0;
     }
+    lost += carried_start[i + 1] - h;
   }
   build_incoming();
+  return lost;
 }
 
 // The incoming view, filled in pair order so it is the same for every thread count; each
@@ -266,22 +270,16 @@ void NeighborList::build_incoming() {
   const std::size_t n = pl.row_count();
   pl.incoming_start.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) ++pl.incoming_start[pl.partner[k] + 1];
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) ++pl.incoming_start[pl.partner[k] + 1];
   for (std::size_t i = 0; i < n; ++i) pl.incoming_start[i + 1] += pl.incoming_start[i];
   const std::size_t total = pl.incoming_start[n];
-  // A list that grew gets new arrays with the old ones freed first (assign would hold both at
-  // once: the run's memory peak).
-  const auto fill_with = [total](auto& values, const auto& value) {
-    if (total > values.capacity()) std::decay_t<decltype(values)>().swap(values);
-    values.assign(total, value);
-  };
-  fill_with(pl.incoming_pair, 0u);
-  pl.output_of.assign(pl.pair_count(), std::numeric_limits<std::uint32_t>::max());
-  // The results start at zero (an open pair's); the next evaluation writes the touching ones.
-  fill_with(pl.output, PairList::Output{});
+  reassign(pl.incoming_pair, total, 0u);
+  reassign(pl.output_of, pl.contact_start[n], std::numeric_limits<std::uint32_t>::max());
+  // The results start at zero (an open pair's); the next evaluation writes them all.
+  reassign(pl.output, total, PairList::Output{});
   std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
       const std::uint32_t q = fill[pl.partner[k]]++;
       pl.incoming_pair[q] = k;
       pl.output_of[k] = q;

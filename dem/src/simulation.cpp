@@ -149,8 +149,8 @@ void Simulation::compute_forces(double closing_kick) {
   const double dt = settings_.dt;
   const ContactParameters& law = settings_.contact;
   PairList& pl = neighbors_.pairs();
-  // Released after a run (release_pair_results): a pair open now reads zeros, a touching one
-  // writes its result before any gather reads it.
+  // Released after a run (release_pair_results): every pair of the list writes its result before
+  // any gather reads it.
   if (pl.output.size() != pl.contact_list_size()) pl.output.assign(pl.contact_list_size(), PairList::Output{});
   // Pass 1: every pair once, its results stored at its entry in the partner j's incoming list (no
   // two threads write one place); the row's own side (gravity, then the forces on i in row order)
@@ -177,20 +177,20 @@ void Simulation::compute_forces(double closing_kick) {
   const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
   const double closing_kick_per_mass = equal ? closing_kick / equal->mass : 0.0;
   const double closing_kick_per_inertia = equal ? closing_kick / equal->inertia() : 0.0;
-  const double equal_contact = equal ? equal->radius + equal->radius : 0.0;  // a_i + a_j
-  // Rows go in fixed blocks, whatever the thread count: a block's touching pairs are gathered into
-  // lanes (ContactBatch) as each row is tested, evaluated a SIMD vector at a time, and scattered
-  // back in row order. 16 rows keep a batch (~40 contacts, 28 fields) in L1.
+  // Rows go in fixed blocks, whatever the thread count: a block's contact list is gathered into
+  // lanes (ContactBatch), evaluated a SIMD vector at a time with its history in place (the open
+  // pairs get zeros there), and scattered back in row order. 16 rows keep a batch (~45 contacts,
+  // 25 fields) in L1.
   constexpr std::size_t kRows = kRowsPerBlock;
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
-  if (workspaces_.size() < team) workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}, {}});
+  if (workspaces_.size() < team) workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}});
   balance_.prepare(team, blocks);
 #pragma omp parallel num_threads(static_cast<int>(team))
   {
-    // The hot loops use raw pointers, taken once by each thread: a store through a byte (touching)
-    // may alias anything, and would make the compiler load every std::vector's data pointer again
-    // after it (and the region's shared variables too, which it reaches by reference).
+    // The hot loops use raw pointers, taken once by each thread: a store through a double may
+    // alias the std::vectors' own pointers, and would make the compiler load each again after it
+    // (and the region's shared variables too, which it reaches by reference).
     const Vec3* const x = particles_.position.data();
     Vec3* const v = particles_.velocity.data();
     Vec3* const w = particles_.angular_velocity.data();
@@ -198,15 +198,14 @@ void Simulation::compute_forces(double closing_kick) {
     const double* const m = particles_.mass.data();
     Vec3* const force_on = particles_.force.data();
     Vec3* const torque_on = particles_.torque.data();
-    const std::uint32_t* const row_start = pl.row_start.data();
-    const std::uint32_t* const row_end = pl.row_end.data();
+    const std::uint32_t* const contact_start = pl.contact_start.data();
+    const std::uint32_t* const contact_end = pl.contact_end.data();
     const std::uint32_t* const partner = pl.partner.data();
     const std::uint32_t* const incoming_start = pl.incoming_start.data();
     const std::uint32_t* const incoming_pair = pl.incoming_pair.data();
     const std::uint32_t* const output_of = pl.output_of.data();
-    Vec3* const pair_shear = pl.shear.data();
+    double* const pair_shear = pl.shear.lanes();
     PairList::Output* const pair_output = pl.output.data();
-    std::uint8_t* const pair_touching = pl.touching.data();
     // Pass 2 for particle i, given the sums of its own row: the results of its pairs as partner j
     // (its incoming entries, in pair order) and its wall contacts; then, within a step, velocity
     // Verlet's second half kick (while the bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
@@ -264,8 +263,6 @@ void Simulation::compute_forces(double closing_kick) {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     ForceWorkspace& workspace = workspaces_[thread];
     ContactBatch& batch = workspace.batch;
-    std::vector<std::uint32_t>& touching_pairs = workspace.touching_pairs;
-    std::array<std::uint32_t, kRows + 1> row_first{};  // contacts of row first + r: [r, r + 1)
     // Pass 2 runs right after a block's pass 1, while the block's pairs are still in cache, for
     // every particle whose incoming pairs all belong to this thread's rows (so are done: they
     // precede it). The others, near the start of the thread's rows, wait for the barrier. The
@@ -280,71 +277,47 @@ void Simulation::compute_forces(double closing_kick) {
       const double started = omp_get_wtime();
       const std::size_t own_blocks_begin = balance_.begin(range), own_blocks_end = balance_.end(range);
       if (own_blocks_begin >= own_blocks_end) continue;
-      const std::uint32_t own_first_pair = row_start[own_blocks_begin * kRows];
+      const std::uint32_t own_first_contact = contact_start[own_blocks_begin * kRows];
       for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
         const std::size_t first = b * kRows;
         const std::size_t last = std::min(n, first + kRows);
-        const std::size_t block_pairs = row_start[last] - row_start[first];
-        if (touching_pairs.size() < block_pairs) touching_pairs.resize(block_pairs);
-        std::uint32_t* const batched_pair = touching_pairs.data();
-        // One pass per row: each pair of the contact list is tested, and a touching one goes into
-        // the batch at once. Nearly all of the list touches (2.5 of 2.6 pairs per bead on the
-        // benchmark work), so the branch is well predicted.
+        // The block's contacts are lanes [0, count) of the batch and of the history, contact
+        // block_first + q in lane q (PairList).
+        const std::uint32_t block_first = contact_start[first];
+        batch.reset(contact_end[last - 1] - block_first, equal);
         // (Row values go into locals: the stores below could otherwise alias them.)
-        batch.reset(block_pairs, equal);
-        std::uint32_t count = 0;
-        for (std::size_t i = first; i < last; ++i) {
-          row_first[i - first] = count;
-          const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
-          const double a_i = a[i], m_i = m[i];
-          const auto gather_row = [&](auto&& contact_distance, auto&& add) SILOSCOPE_HOT_LAMBDA {
-            for (std::uint32_t k = row_start[i]; k < row_end[i]; ++k) {
+        const auto fill_batch = [&](auto&& add) SILOSCOPE_HOT_LAMBDA {
+          for (std::size_t i = first; i < last; ++i) {
+            const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
+            const double a_i = a[i], m_i = m[i];
+            for (std::uint32_t k = contact_start[i]; k < contact_end[i]; ++k) {
               const std::uint32_t j = partner[k];
-              const Vec3 separation = x_i - x[j];
-              const double contact = contact_distance(j);
-              if (separation.squaredNorm() < contact * contact) {
-                batched_pair[count++] = k;
-                add(separation, j, k);
-              } else if (pair_touching[k]) {
-                // Contact open: history deleted. A pair that was open at the last evaluation too
-                // holds zeros already (PairList::touching), so it needs no store.
-                pair_shear[k].setZero();
-                pair_output[output_of[k]] = PairList::Output{};
-                pair_touching[k] = 0;
-              }
+              add(x_i - x[j], v_i - v[j], w_i, w[j], a_i, a[j], m_i, m[j]);
             }
-          };
-          if (equal) {
-            gather_row([&](std::uint32_t) { return equal_contact; },
-                       [&](const Vec3& separation, std::uint32_t j, std::uint32_t k) {
-                         batch.add_equal(separation, v_i - v[j], w_i, w[j], pair_shear[k]);
-                       });
-          } else {
-            gather_row([&](std::uint32_t j) { return a_i + a[j]; },
-                       [&](const Vec3& separation, std::uint32_t j, std::uint32_t k) {
-                         batch.add(separation, v_i - v[j], w_i, w[j], pair_shear[k], a_i, a[j], m_i, m[j]);
-                       });
           }
+        };
+        if (equal) {
+          fill_batch([&](const Vec3& d, const Vec3& u, const Vec3& w_i, const Vec3& w_j, double, double,
+                         double, double) { batch.add_equal(d, u, w_i, w_j); });
+        } else {
+          fill_batch([&](const Vec3& d, const Vec3& u, const Vec3& w_i, const Vec3& w_j, double a_i,
+                         double a_j, double m_i, double m_j) { batch.add(d, u, w_i, w_j, a_i, a_j, m_i, m_j); });
         }
-        row_first[last - first] = count;
-        batch.evaluate(law, dt);
+        batch.evaluate(law, dt, pair_shear + shear_offset(block_first));
         const ContactBatch::Columns out = batch.columns();
         for (std::size_t i = first; i < last; ++i) {
           Vec3 f = m[i] * g;
           Vec3 t = Vec3::Zero();
-          for (std::uint32_t q = row_first[i - first]; q < row_first[i + 1 - first]; ++q) {
-            const std::uint32_t k = batched_pair[q];
-            const double* const c = out.contact(q);
+          for (std::uint32_t k = contact_start[i]; k < contact_end[i]; ++k) {
+            const double* const c = out.contact(k - block_first);
             const Vec3 force = ContactBatch::Columns::get(c, kForce);
-            pair_shear[k] = ContactBatch::Columns::get(c, kShear);
             pair_output[output_of[k]] = {force, ContactBatch::Columns::get(c, kTorquePartner)};
-            pair_touching[k] = 1;
             f += force;
             t -= ContactBatch::Columns::get(c, kTorqueArmRow);
           }
           // Incoming pairs are listed in pair order, so the first is the earliest row's.
           const std::uint32_t q0 = incoming_start[i];
-          if (q0 == incoming_start[i + 1] || incoming_pair[q0] >= own_first_pair) {
+          if (q0 == incoming_start[i + 1] || incoming_pair[q0] >= own_first_contact) {
             finish(i, f, t);
           } else {
             force_on[i] = f;

@@ -178,16 +178,14 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
     sim.step();
     const PairList& pl = sim.neighbors().pairs();
     const Particles& p = sim.particles();
-    for (std::size_t k = 0; k < pl.pair_count(); ++k)
-      pair_touched = pair_touched || pl.shear[k].squaredNorm() > 0.0;
     // The step's evaluation saw these positions: an open pair of the contact list holds nothing.
     for (std::size_t i = 0; i < pl.row_count(); ++i) {
-      for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
+      for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
+        pair_touched = pair_touched || pl.shear.get(k).squaredNorm() > 0.0;
         const std::uint32_t j = pl.partner[k];
         if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j]) continue;
         ++open_in_list;
-        EXPECT_EQ(pl.shear[k], Vec3::Zero()) << "step " << step;
-        EXPECT_EQ(pl.touching[k], 0) << "step " << step;
+        EXPECT_EQ(pl.shear.get(k), Vec3::Zero()) << "step " << step;
         EXPECT_EQ(pl.output[pl.output_of[k]].force, Vec3::Zero()) << "step " << step;
         EXPECT_EQ(pl.output[pl.output_of[k]].partner_torque, Vec3::Zero()) << "step " << step;
       }
@@ -203,10 +201,8 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   ASSERT_GT((p.position[0] - p.position[1]).norm(), 1.0);
   const PairList& pl = sim.neighbors().pairs();
   ASSERT_GT(pl.pair_count(), 0u);
-  for (std::size_t k = 0; k < pl.pair_count(); ++k) {
-    EXPECT_EQ(pl.shear[k], Vec3::Zero());
-    EXPECT_EQ(pl.touching[k], 0);
-  }
+  for (std::size_t i = 0; i < pl.row_count(); ++i)
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) EXPECT_EQ(pl.shear.get(k), Vec3::Zero());
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_GT(p.position[i].z(), 0.5);
     EXPECT_EQ(sim.wall_shear_on(WallKind::kFloor, i), Vec3::Zero());

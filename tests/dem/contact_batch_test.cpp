@@ -17,11 +17,12 @@ struct Contact {
 };
 
 // Touching pairs of unequal beads with random motion and history; a third start with no
-// history, a third with one large enough to slide.
-std::vector<Contact> random_contacts(int count) {
+// history, a third with one large enough to slide. With `open_every` > 0, every open_every-th
+// pair is open instead (its gap up to 3% of a_i + a_j), with a history (the step it opened).
+std::vector<Contact> random_contacts(int count, int open_every = 0) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0), radius(0.4, 0.6), mass(0.5, 2.0),
-      closeness(0.97, 0.9999);
+      closeness(0.97, 0.9999), gap(1.0001, 1.03);
   std::vector<Contact> contacts;
   for (int q = 0; q < count; ++q) {
     Contact c;
@@ -30,11 +31,12 @@ std::vector<Contact> random_contacts(int count) {
     c.mass_row = mass(rng);
     c.mass_partner = mass(rng);
     const Vec3 direction = Vec3(u(rng), u(rng), u(rng)).normalized();
-    c.separation = closeness(rng) * (c.radius_row + c.radius_partner) * direction;
+    const bool open = open_every > 0 && q % open_every == open_every - 1;
+    c.separation = (open ? gap(rng) : closeness(rng)) * (c.radius_row + c.radius_partner) * direction;
     c.velocity = 0.3 * Vec3(u(rng), u(rng), u(rng));
     c.spin_row = Vec3(u(rng), u(rng), u(rng));
     c.spin_partner = Vec3(u(rng), u(rng), u(rng));
-    const double history = q % 3 == 0 ? 0.0 : q % 3 == 1 ? 1e-5 : 0.1;
+    const double history = open || q % 3 == 1 ? 1e-5 : q % 3 == 0 ? 0.0 : 0.1;
     c.shear = history * Vec3(u(rng), u(rng), u(rng));
     contacts.push_back(c);
   }
@@ -63,17 +65,37 @@ Expected scalar_law(const ContactParameters& law, const Contact& p, double dt) {
           (p.radius_row - h) * axis, (p.radius_partner - h) / r, f.sliding};
 }
 
+bool touches(const Contact& c) { return c.separation.norm() < c.radius_row + c.radius_partner; }
+
+// The contacts' histories in lanes, as a contact list keeps them.
+ShearLanes history_of(const std::vector<Contact>& contacts) {
+  ShearLanes history;
+  history.assign(contacts.size());
+  for (std::size_t q = 0; q < contacts.size(); ++q) history.set(q, contacts[q].shear);
+  return history;
+}
+
 }  // namespace
 
+// An open pair of the contact list gets no force or torque, and its history is deleted (the
+// force loop no longer tests the pairs itself); the touching ones, the law's bits.
 TEST(ContactBatch, EveryInstructionSetGivesTheScalarLawsBits) {
   // gamma_t > 0, so that the dashpot enters the force and the reset of a sliding contact.
   const ContactParameters law{2e5, 2e5 * 2 / 7, 50, 30, 0.4};
   const double dt = 1e-4;
-  const std::vector<Contact> contacts = random_contacts(61);  // not a whole number of vectors
-  int sliding = 0;
-  for (const Contact& c : contacts) sliding += scalar_law(law, c, dt).sliding;
+  const std::vector<Contact> contacts = random_contacts(61, 5);  // not a whole number of vectors
+  int sliding = 0, open = 0;
+  for (const Contact& c : contacts) {
+    if (touches(c)) {
+      sliding += scalar_law(law, c, dt).sliding;
+    } else {
+      ASSERT_NE(c.shear, Vec3::Zero());
+      ++open;
+    }
+  }
   ASSERT_GT(sliding, 5);  // both branches of the Coulomb cap are exercised
-  ASSERT_LT(sliding, 55);
+  ASSERT_LT(sliding, 45);
+  ASSERT_EQ(open, 12);
 
   int tested = 0;
   for (KernelIsa isa : {KernelIsa::kBaseline, KernelIsa::kAvx2, KernelIsa::kAvx512}) {
@@ -83,15 +105,23 @@ TEST(ContactBatch, EveryInstructionSetGivesTheScalarLawsBits) {
     ContactBatch batch(isa);
     batch.reset(contacts.size());
     for (const Contact& c : contacts)
-      batch.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.shear, c.radius_row,
+      batch.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.radius_row,
                 c.radius_partner, c.mass_row, c.mass_partner);
-    batch.evaluate(law, dt);
+    ShearLanes history = history_of(contacts);
+    batch.evaluate(law, dt, history.block_at(0));
     for (std::size_t q = 0; q < contacts.size(); ++q) {
+      if (!touches(contacts[q])) {
+        EXPECT_EQ(batch.get(kForce, q), Vec3::Zero()) << "contact " << q;
+        EXPECT_EQ(history.get(q), Vec3::Zero()) << "contact " << q;
+        EXPECT_EQ(batch.get(kTorqueArmRow, q), Vec3::Zero()) << "contact " << q;
+        EXPECT_EQ(batch.get(kTorquePartner, q), Vec3::Zero()) << "contact " << q;
+        continue;
+      }
       const Expected e = scalar_law(law, contacts[q], dt);
       // Exact equality: lanes round as the scalar code does.
       for (int axis = 0; axis < 3; ++axis) {
         EXPECT_EQ(batch.get(kForce, q)[axis], e.force[axis]) << "contact " << q;
-        EXPECT_EQ(batch.get(kShear, q)[axis], e.shear[axis]) << "contact " << q;
+        EXPECT_EQ(history.get(q)[axis], e.shear[axis]) << "contact " << q;
         EXPECT_EQ(batch.get(kTorqueArmRow, q)[axis], e.torque_arm_row[axis]) << "contact " << q;
       }
       // The torque on j (with its sign changed) as lever (x_i - x_j) x F, bit for bit as written
@@ -144,16 +174,17 @@ TEST(ContactBatch, EqualBeadsWithoutSizesGiveTheSameBits) {
     sized.reset(contacts.size());
     unsized.reset(contacts.size(), &equal);
     for (const Contact& c : contacts) {
-      sized.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.shear, c.radius_row,
+      sized.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.radius_row,
                 c.radius_partner, c.mass_row, c.mass_partner);
-      unsized.add_equal(c.separation, c.velocity, c.spin_row, c.spin_partner, c.shear);
+      unsized.add_equal(c.separation, c.velocity, c.spin_row, c.spin_partner);
     }
-    sized.evaluate(law, dt);
-    unsized.evaluate(law, dt);
+    ShearLanes sized_history = history_of(contacts), unsized_history = history_of(contacts);
+    sized.evaluate(law, dt, sized_history.block_at(0));
+    unsized.evaluate(law, dt, unsized_history.block_at(0));
     for (std::size_t q = 0; q < contacts.size(); ++q) {
       for (int axis = 0; axis < 3; ++axis) {
         EXPECT_EQ(unsized.get(kForce, q)[axis], sized.get(kForce, q)[axis]) << "contact " << q;
-        EXPECT_EQ(unsized.get(kShear, q)[axis], sized.get(kShear, q)[axis]) << "contact " << q;
+        EXPECT_EQ(unsized_history.get(q)[axis], sized_history.get(q)[axis]) << "contact " << q;
         EXPECT_EQ(unsized.get(kTorqueArmRow, q)[axis], sized.get(kTorqueArmRow, q)[axis]) << "contact " << q;
       }
       for (int axis = 0; axis < 3; ++axis)

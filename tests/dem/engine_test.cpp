@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -52,7 +53,7 @@ TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
   const PairList& pl = sim.neighbors().pairs();
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) listed.insert({i, pl.candidate[k]});
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) contacts.insert({i, pl.partner[k]});
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) contacts.insert({i, pl.partner[k]});
   }
   // Every pair closer than a_i + a_j (touching) must be listed, in the Verlet list and in the
   // contact list; nothing beyond the cut-off.
@@ -81,16 +82,39 @@ TEST(ContactList, HowTightItIsChangesNoBit) {
   EXPECT_GT(tight.contact_selection_count(), 1000);
   EXPECT_LT(tight.neighbors().pairs().contact_list_size(), loose.neighbors().pairs().contact_list_size());
   EXPECT_EQ(by_id(tight), by_id(loose));
-  // Slots past each row's contact list hold no history (a pair moved to an earlier slot when the
-  // list was selected again leaves no copy behind).
+  // The list's layout after many selections: each block of rows from a whole block of lanes on,
+  // its rows one after the other, each sorted and within the Verlet list; an open pair holds no
+  // history, and the touching ones do (the last step's evaluation saw these positions).
   const PairList& pl = tight.neighbors().pairs();
-  std::size_t beyond = 0;
-  for (std::size_t i = 0; i < pl.row_count(); ++i)
-    for (std::uint32_t k = pl.row_end[i]; k < pl.row_start[i + 1]; ++k, ++beyond) {
-      EXPECT_EQ(pl.shear[k], Vec3::Zero()) << "slot " << k;
-      EXPECT_EQ(pl.touching[k], 0) << "slot " << k;
+  const Particles& p = tight.particles();
+  std::size_t with_history = 0, open = 0;
+  for (std::size_t i = 0; i < pl.row_count(); ++i) {
+    if (i % PairList::kRowsPerBlock == 0) {
+      EXPECT_EQ(pl.contact_start[i] % kContactBlock, 0u) << "row " << i;
+    } else {
+      EXPECT_EQ(pl.contact_start[i], pl.contact_end[i - 1]) << "row " << i;
     }
-  EXPECT_GT(beyond, 0u);
+    ASSERT_LE(pl.contact_start[i], pl.contact_end[i]);
+    const auto verlet_begin = pl.candidate.begin() + pl.row_start[i];
+    const auto verlet_end = pl.candidate.begin() + pl.row_start[i + 1];
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
+      const std::uint32_t j = pl.partner[k];
+      if (k > pl.contact_start[i]) {
+        EXPECT_LT(pl.partner[k - 1], j) << "row " << i;
+      }
+      EXPECT_TRUE(std::binary_search(verlet_begin, verlet_end, j)) << "row " << i << " partner " << j;
+      if ((p.position[i] - p.position[j]).norm() >= p.radius[i] + p.radius[j]) {
+        EXPECT_EQ(pl.shear.get(k), Vec3::Zero()) << "contact " << k;
+        ++open;
+      } else {
+        with_history += pl.shear.get(k) != Vec3::Zero();
+      }
+    }
+  }
+  EXPECT_GT(with_history, 0u);
+  EXPECT_GT(open, 0u);
+  EXPECT_EQ(pl.contact_start[pl.row_count()] % kContactBlock, 0u);
+  EXPECT_LE(pl.contact_end[pl.row_count() - 1], pl.contact_start[pl.row_count()]);
 }
 
 TEST(Engine, ResultDoesNotDependOnTheSkinOrSortingBeyondRoundOff) {

@@ -1,6 +1,7 @@
-// The force loop's contacts in lanes: the touching pairs of a block of rows, gathered into blocks
+// The force loop's contacts in lanes: the contact list of a block of rows, gathered into blocks
 // of 8 contacts, field by field (an array of structures of arrays), evaluated by the contact law
-// a SIMD vector at a time, and read back for the scatter. The kernel is compiled for several x86
+// a SIMD vector at a time, and read back for the scatter. The contacts' history stays in lanes of
+// the same layout from step to step (ShearLanes), read and written in place by the kernel. The kernel is compiled for several x86
 // instruction sets and chosen at run time; all of them give the same bits (element-wise
 // operations, no fused multiply-add).
 #pragma once
@@ -24,20 +25,20 @@ KernelIsa kernel_isa_from_name(std::string_view name);
 KernelIsa default_kernel_isa();
 
 // Fields: 3-vectors occupy three consecutive arrays (x, y, z).
+// The outputs of an open pair (|x_i - x_j| >= a_i + a_j) are zero, and so is its history then.
 enum ContactField : std::size_t {
   kSeparation = 0,        // in: x_i - x_j
   kVelocity = 3,          // in: v_i - v_j
   kSpinRow = 6,           // in: w_i
   kSpinPartner = 9,       // in: w_j
-  kShear = 12,            // in: history; out: updated history
-  kRadiusRow = 15,        // in: a_i
-  kRadiusPartner = 16,    // in: a_j
-  kMassRow = 17,          // in: m_i
-  kMassPartner = 18,      // in: m_j
-  kForce = 19,            // out: force on i
-  kTorquePartner = 22,    // out: (a_j - h)/r (x_i - x_j) x F, h = delta/2; the torque on j is minus it
-  kTorqueArmRow = 25,     // out: (a_i - h) n x F_t; the torque on i is minus it
-  kContactFieldCount = 28
+  kRadiusRow = 12,        // in: a_i
+  kRadiusPartner = 13,    // in: a_j
+  kMassRow = 14,          // in: m_i
+  kMassPartner = 15,      // in: m_j
+  kForce = 16,            // out: force on i
+  kTorquePartner = 19,    // out: (a_j - h)/r (x_i - x_j) x F, h = delta/2; the torque on j is minus it
+  kTorqueArmRow = 22,     // out: (a_i - h) n x F_t; the torque on i is minus it
+  kContactFieldCount = 25
 };
 
 // Beads all of one radius and mass (the paper's monodisperse packings): a batch then carries no
@@ -60,11 +61,53 @@ constexpr std::size_t contact_offset(std::size_t q) {
   return q / kContactBlock * kContactBlockSize + q % kContactBlock;
 }
 
-// Evaluates contacts [0, count) of `values` (laid out as above). The last block's spare lanes
-// hold whatever earlier contacts left (the storage is initialised once), and their results,
-// possibly NaN, are never read. With `equal` non-null, kRadius* and kMass* are not read.
+// Contact histories (Delta s_t of i relative to j) in the same blocks of kContactBlock lanes,
+// component by component: contact c's at block c / kContactBlock, lane c % kContactBlock. A
+// contact list keeps them so from step to step, and the kernel reads and writes them in place
+// (issue 6: a history is not copied into the batch and back at every step).
+inline constexpr std::size_t kShearBlockSize = 3 * kContactBlock;  // doubles
+constexpr std::size_t shear_offset(std::size_t c) {
+  return c / kContactBlock * kShearBlockSize + c % kContactBlock;
+}
+class ShearLanes {
+ public:
+  // Room for `contacts` (rounded up to whole blocks), all zero.
+  void assign(std::size_t contacts) {
+    const std::size_t blocks = (contacts + kContactBlock - 1) / kContactBlock;
+    if (blocks > blocks_.capacity()) std::vector<Block>().swap(blocks_);  // no old and new at once
+    blocks_.assign(blocks, Block{});
+  }
+  std::size_t capacity() const { return blocks_.size() * kContactBlock; }
+  Vec3 get(std::size_t c) const {
+    const double* s = lanes() + shear_offset(c);
+    return {s[0], s[kContactBlock], s[2 * kContactBlock]};
+  }
+  void set(std::size_t c, const Vec3& shear) {
+    double* s = lanes() + shear_offset(c);
+    s[0] = shear.x();
+    s[kContactBlock] = shear.y();
+    s[2 * kContactBlock] = shear.z();
+  }
+  // The lanes from contact c on, c a multiple of kContactBlock (what evaluate_contacts takes).
+  double* block_at(std::size_t c) { return lanes() + shear_offset(c); }
+  const double* lanes() const { return blocks_.empty() ? nullptr : blocks_.front().values; }
+  double* lanes() { return blocks_.empty() ? nullptr : blocks_.front().values; }
+
+ private:
+  struct alignas(64) Block {
+    double values[kShearBlockSize] = {};
+  };
+  std::vector<Block> blocks_;
+};
+
+// Evaluates contacts [0, count) of `values` (laid out as above), with their histories in `shear`
+// (ShearLanes::block_at), which it updates. The last block's spare lanes hold whatever earlier
+// contacts left (the storage is initialised once), and their results, possibly NaN, are never
+// read; the history's spare lanes of that block are overwritten too (a contact list pads each
+// block of rows to whole blocks of lanes for it). With `equal` non-null, kRadius* and kMass* are
+// not read.
 void evaluate_contacts(KernelIsa isa, const ContactParameters& law, double dt, double* values,
-                       std::size_t count, const EqualBeads* equal = nullptr);
+                       double* shear, std::size_t count, const EqualBeads* equal = nullptr);
 
 class ContactBatch {
  public:
@@ -83,11 +126,11 @@ class ContactBatch {
     count_ = 0;
   }
 
-  // Appends one contact's inputs (the spins and the history are read, not kept by reference).
+  // Appends one contact's inputs (the spins are read, not kept by reference).
   void add(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
-           const Vec3& spin_partner, const Vec3& shear, double radius_row, double radius_partner,
-           double mass_row, double mass_partner) {
-    double* c = add_equal(separation, velocity, spin_row, spin_partner, shear);
+           const Vec3& spin_partner, double radius_row, double radius_partner, double mass_row,
+           double mass_partner) {
+    double* c = add_equal(separation, velocity, spin_row, spin_partner);
     c[kRadiusRow * kContactBlock] = radius_row;
     c[kRadiusPartner * kContactBlock] = radius_partner;
     c[kMassRow * kContactBlock] = mass_row;
@@ -95,18 +138,18 @@ class ContactBatch {
   }
   // The same for a batch reset with EqualBeads; returns the contact's address.
   double* add_equal(const Vec3& separation, const Vec3& velocity, const Vec3& spin_row,
-                    const Vec3& spin_partner, const Vec3& shear) {
+                    const Vec3& spin_partner) {
     double* c = values() + contact_offset(count_++);
     set(c, kSeparation, separation);
     set(c, kVelocity, velocity);
     set(c, kSpinRow, spin_row);
     set(c, kSpinPartner, spin_partner);
-    set(c, kShear, shear);
     return c;
   }
 
-  void evaluate(const ContactParameters& law, double dt) {
-    if (count_ > 0) evaluate_contacts(isa_, law, dt, values(), count_, has_equal_ ? &equal_ : nullptr);
+  // The contacts' histories are `shear` (ShearLanes::block_at of the first contact's), in order.
+  void evaluate(const ContactParameters& law, double dt, double* shear) {
+    if (count_ > 0) evaluate_contacts(isa_, law, dt, values(), shear, count_, has_equal_ ? &equal_ : nullptr);
   }
 
   // Read access to the results, by value (a copy of the pointer, so that stores elsewhere cannot

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "siloscope/dem/contact_batch.hpp"
 #include "siloscope/dem/particles.hpp"
 
 namespace siloscope::dem {
@@ -27,39 +28,44 @@ struct CellGrid {
 //
 // Row i has one slot per Verlet pair (i, j > i), the pairs closer than a_i + a_j + skin at the
 // last build: slots [row_start[i], row_start[i + 1]), with the partners in `candidate`, each row
-// sorted by j. The contact list uses the first slots of each row, [row_start[i], row_end[i]): the
-// Verlet pairs closer than a_i + a_j + contact_skin when it was last selected, sorted by j, with
+// sorted by j. The contact list holds the Verlet pairs closer than a_i + a_j + contact_skin when it
+// was last selected: row i's are contacts [contact_start[i], contact_end[i]), sorted by j, with
 // their partner, history and results. A pair outside it cannot touch before it is selected again
 // (Simulation selects again once the beads may have closed the gap: issue 6), so the force loop
 // and the gather skip the Verlet pairs open by more than contact_skin (about half of them in a
 // settled packing).
+//
+// The contact list is compact, and each block of kRowsPerBlock rows (the force loop's unit)
+// starts at a multiple of kContactBlock: the block's contacts are then lanes [0, count) of the
+// force loop's batch and, in the same lanes, of the history (ShearLanes), which the kernel
+// updates in place. The gaps between blocks are padding: no row's, their history unused.
 struct PairList {
+  static constexpr std::size_t kRowsPerBlock = 16;  // rows of a force-loop block
   std::vector<std::uint32_t> row_start;  // size N + 1
   std::vector<std::uint32_t> candidate;  // per slot: the Verlet pair's partner
-  std::vector<std::uint32_t> row_end;    // size N: the end of row i's contact list
-  std::vector<std::uint32_t> partner;    // per slot of the contact list
-  std::vector<Vec3> shear;        // Delta s_t of i relative to j; zero when not in contact
-  // The contact list seen from j: for each particle the slots where it is the partner, ascending
-  // (entries [incoming_start[j], incoming_start[j + 1])).
+  std::vector<std::uint32_t> contact_start;  // size N + 1; contact_start[N]: contacts and padding
+  std::vector<std::uint32_t> contact_end;    // size N
+  std::vector<std::uint32_t> partner;        // per contact
+  ShearLanes shear;  // per contact: Delta s_t of i relative to j; zero when not in contact
+  // The contact list seen from j: for each particle the contacts where it is the partner,
+  // ascending (entries [incoming_start[j], incoming_start[j + 1])).
   std::vector<std::uint32_t> incoming_start;
   std::vector<std::uint32_t> incoming_pair;
   // What the last evaluation left for j, in j's incoming order (so that j's gather reads its
   // entries one after the other): the force F on i (on j: minus it) and the torque on j with its
-  // sign changed, (a_j - h)/r (x_i - x_j) x F, h = delta/2 (= (a_j - h) n x F_t).
+  // sign changed, (a_j - h)/r (x_i - x_j) x F, h = delta/2 (= (a_j - h) n x F_t). Zero for a
+  // pair that was open.
   struct Output {
     Vec3 force = Vec3::Zero();
     Vec3 partner_torque = Vec3::Zero();
   };
   std::vector<Output> output;
-  // Per slot: its entry in `output` (for slots past row_end, none: UINT32_MAX).
+  // Per contact: its entry in `output` (for padding, none: UINT32_MAX).
   std::vector<std::uint32_t> output_of;
-  // 1 while the pair touched at the last evaluation; 0 means its shear and output are all zero
-  // (so an open pair that stays open needs no store).
-  std::vector<std::uint8_t> touching;
 
-  std::size_t pair_count() const { return partner.size(); }  // slots
-  std::size_t row_count() const { return row_end.size(); }
-  std::size_t contact_list_size() const { return incoming_pair.size(); }
+  std::size_t pair_count() const { return candidate.size(); }  // Verlet slots
+  std::size_t row_count() const { return contact_end.size(); }
+  std::size_t contact_list_size() const { return incoming_pair.size(); }  // without padding
 };
 
 class NeighborList {
@@ -97,6 +103,11 @@ class NeighborList {
  private:
   void build(const Particles& particles, double skin, const std::vector<SeedContact>& carried,
              double contact_skin);
+  // The contact list for the current positions from the Verlet list, with the history of
+  // `carried` (sorted by pair; a pair that is not selected loses it). Returns how many carried
+  // pairs are not in the Verlet list at all.
+  std::size_t select(const Particles& particles, double contact_skin,
+                     const std::vector<SeedContact>& carried);
   void build_incoming();
   CellGrid grid_;
   PairList pairs_;

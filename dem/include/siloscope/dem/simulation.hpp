@@ -181,13 +181,12 @@ class Simulation {
   // neighbour's fields on the same line would bounce between the cores.
   struct alignas(64) ForceWorkspace {
     ContactBatch batch;
-    std::vector<std::uint32_t> touching_pairs;  // pair index k of each contact in the batch
     std::vector<std::uint32_t> deferred;        // beads whose gather waits for the barrier
   };
   std::vector<ForceWorkspace> workspaces_;
   // Which thread takes which row blocks; moved by measured time, never changes a result.
   ThreadBalance balance_;
-  static constexpr std::size_t kRowsPerBlock = 16;  // rows of a force-loop block
+  static constexpr std::size_t kRowsPerBlock = PairList::kRowsPerBlock;  // rows of a force-loop block
 };
 
 template <class Visitor>
@@ -195,8 +194,10 @@ void Simulation::for_each_pair_history(Visitor&& visit) const {
   const PairList& pl = neighbors_.pairs();
   const std::size_t rows = pl.row_count();
   for (std::size_t i = 0; i < rows; ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k)
-      if (pl.shear[k].squaredNorm() != 0.0) visit(static_cast<std::uint32_t>(i), pl.partner[k], pl.shear[k]);
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
+      const Vec3 shear = pl.shear.get(k);
+      if (shear.squaredNorm() != 0.0) visit(static_cast<std::uint32_t>(i), pl.partner[k], shear);
+    }
 }
 
 template <class Visitor>
@@ -215,7 +216,7 @@ void Simulation::for_each_pair_contact(Visitor&& visit) const {
   const auto& a = particles_.radius;
   const std::size_t rows = pl.row_count();
   for (std::size_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_end[i]; ++k) {
+    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
       const std::uint32_t j = pl.partner[k];
       const Vec3 d = x[i] - x[j];
       const double r = d.norm();
