@@ -65,15 +65,16 @@ namespace {
 
 using CarriedContact = NeighborList::SeedContact;
 
-std::vector<CarriedContact> active_contacts(const PairList& pairs,
-                                            const std::vector<std::uint32_t>* new_to_old,
-                                            std::size_t n) {
+// Into `out` (its storage reused: a run selects the contact list every ~50 steps).
+void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* new_to_old,
+                     std::size_t n, std::vector<CarriedContact>& out) {
   std::vector<std::uint32_t> old_to_new;
   if (new_to_old) {
     old_to_new.resize(n);
     for (std::size_t k = 0; k < n; ++k) old_to_new[(*new_to_old)[k]] = static_cast<std::uint32_t>(k);
   }
-  std::vector<CarriedContact> out;
+  out.clear();
+  out.reserve(pairs.contact_list_size());  // at most; no growth by doubling
   // Rows exist for the particles present at the last build; ones added since have no history.
   const std::size_t rows = pairs.row_count();
   for (std::size_t i = 0; i < rows; ++i) {
@@ -97,14 +98,18 @@ std::vector<CarriedContact> active_contacts(const PairList& pairs,
       return std::tie(l.first, l.second) < std::tie(r.first, r.second);
     });
   }
-  return out;
 }
 
 // `values` holding `size` copies of `value`; one that must grow gets a new array with the old one
-// freed first (assign would hold both at once: a run's memory peak is set here).
+// freed first (assign would hold both at once: a run's memory peak is set here), and 1/8 more
+// room, so that a list that grows a little at each selection is not allocated (and its pages
+// faulted in) again each time.
 template <class Vector, class Value>
 void reassign(Vector& values, std::size_t size, const Value& value) {
-  if (size > values.capacity()) Vector().swap(values);
+  if (size > values.capacity()) {
+    Vector().swap(values);
+    values.reserve(size + size / 8);
+  }
   values.assign(size, value);
 }
 
@@ -112,7 +117,8 @@ void reassign(Vector& values, std::size_t size, const Value& value) {
 
 void NeighborList::rebuild(const Particles& particles, double skin,
                            const std::vector<std::uint32_t>* new_to_old, double contact_skin) {
-  std::vector<CarriedContact> carried = active_contacts(pairs_, new_to_old, particles.size());
+  std::vector<CarriedContact> carried;
+  active_contacts(pairs_, new_to_old, particles.size(), carried);
   pairs_ = PairList{};  // the old list is not needed any more: peak memory is one list, not two
   build(particles, skin, carried, contact_skin);
 }
@@ -198,8 +204,8 @@ void NeighborList::select_contacts(const Particles& particles, double contact_sk
   if (particles.size() != pairs_.row_count())
     throw std::logic_error("select_contacts: the particles changed since the build");
   // The pairs with history, copied out before the list is rewritten (in pair order, so sorted).
-  const std::vector<CarriedContact> carried = active_contacts(pairs_, nullptr, particles.size());
-  select(particles, contact_skin, carried);
+  active_contacts(pairs_, nullptr, particles.size(), carried_);
+  select(particles, contact_skin, carried_);
 }
 
 std::size_t NeighborList::select(const Particles& particles, double contact_skin,

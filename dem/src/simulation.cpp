@@ -115,6 +115,16 @@ void Simulation::rebuild_wall_contacts(const std::vector<std::uint32_t>* new_to_
       return WallHistory{old.shear[r], old.force[r]};
     });
   }
+  note_wall_records();
+}
+
+void Simulation::note_wall_records() {
+  wall_records_.assign(particles_.size(), 0);
+  for (std::size_t k = 0; k < kWallCount; ++k) {
+    const std::vector<std::int32_t>& record_of = wall_contacts_[k].record_of;
+    for (std::size_t i = 0; i < record_of.size(); ++i)
+      if (record_of[i] >= 0) wall_records_[i] |= static_cast<std::uint8_t>(1u << k);
+  }
 }
 
 namespace {
@@ -212,12 +222,15 @@ void Simulation::compute_forces(double closing_kick) {
     // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
     std::array<const std::int32_t*, kWallCount> wall_record_of{};  // of the enabled walls, in order
     for (std::size_t e = 0; e < enabled_count; ++e) wall_record_of[e] = wall_contacts_[enabled[e]].record_of.data();
+    const std::uint8_t* const wall_records = wall_records_.data();
     const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
       for (std::uint32_t q = incoming_start[i]; q < incoming_start[i + 1]; ++q) {
         f -= pair_output[q].force;
         t -= pair_output[q].partner_torque;
       }
-      for (std::size_t e = 0; e < enabled_count; ++e) {
+      // (Most beads are far from every wall: one byte tells.)
+      const std::size_t walls_near = enabled_count != 0 && wall_records[i] != 0 ? enabled_count : 0;
+      for (std::size_t e = 0; e < walls_near; ++e) {
         const std::int32_t record = wall_record_of[e][i];
         if (record < 0) continue;  // too far from the wall to touch it before the next list
         const std::size_t k = enabled[e];
@@ -494,6 +507,7 @@ void Simulation::restore(const SimulationState& st) {
       return WallHistory{shear[i], force[i]};
     });
   }
+  note_wall_records();
   time_ = st.time;
   step_ = st.step;
   if (!st.complete) {

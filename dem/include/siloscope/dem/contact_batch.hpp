@@ -71,10 +71,14 @@ constexpr std::size_t shear_offset(std::size_t c) {
 }
 class ShearLanes {
  public:
-  // Room for `contacts` (rounded up to whole blocks), all zero.
+  // Room for `contacts` (rounded up to whole blocks), all zero. Storage that must grow is freed
+  // first (no old and new at once) and gets 1/8 more room (not allocated again at every growth).
   void assign(std::size_t contacts) {
     const std::size_t blocks = (contacts + kContactBlock - 1) / kContactBlock;
-    if (blocks > blocks_.capacity()) std::vector<Block>().swap(blocks_);  // no old and new at once
+    if (blocks > blocks_.capacity()) {
+      std::vector<Block>().swap(blocks_);
+      blocks_.reserve(blocks + blocks / 8);
+    }
     blocks_.assign(blocks, Block{});
   }
   std::size_t capacity() const { return blocks_.size() * kContactBlock; }

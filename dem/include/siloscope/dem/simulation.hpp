@@ -170,8 +170,14 @@ class Simulation {
   // re-ordered by `new_to_old`, if given); a disabled wall's list is emptied.
   void rebuild_wall_contacts(const std::vector<std::uint32_t>* new_to_old);
   // Builds wall k's list with the history of bead i taken from history(i) -> const record or null.
+  // (Callers then note the records: note_wall_records.)
   template <class History>
   void build_wall_contacts(std::size_t k, History&& history);
+  // Per bead: bit k set when wall k's list holds a record for it (the force loop skips the walls
+  // for the beads far from all of them, most beads, at one byte's load). Set from the lists by
+  // note_wall_records, after every change of them.
+  std::vector<std::uint8_t> wall_records_;
+  void note_wall_records();
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
