@@ -40,7 +40,7 @@ struct CellGrid {
 // force loop's batch and, in the same lanes, of the history (ShearLanes), which the kernel
 // updates in place. The gaps between blocks are padding: no row's, their history unused.
 struct PairList {
-  static constexpr std::size_t kRowsPerBlock = 16;  // rows of a force-loop block
+  static constexpr std::size_t kRowsPerBlock = 64;  // rows of a force-loop block
   std::vector<std::uint32_t> row_start;  // size N + 1
   std::vector<std::uint32_t> candidate;  // per slot: the Verlet pair's partner
   std::vector<std::uint32_t> contact_start;  // size N + 1; contact_start[N]: contacts and padding
