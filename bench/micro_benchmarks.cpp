@@ -49,7 +49,7 @@ static void BM_ContactKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactKernel);
 
-// The force loop's lane kernel: 48 touching contacts (a block's worth), per instruction set
+// The force loop's lane kernel: 48 touching contacts with their histories in lanes, per instruction set
 // (state.range(0) = KernelIsa); items are contacts.
 static void BM_ContactBatch(benchmark::State& state) {
   const auto isa = static_cast<KernelIsa>(state.range(0));

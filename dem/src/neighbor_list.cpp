@@ -80,7 +80,7 @@ void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* ne
   for (std::size_t i = 0; i < rows; ++i) {
     for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
       Vec3 s = pairs.shear.get(k);
-      if (s.squaredNorm() == 0.0) continue;
+      if (s == Vec3::Zero()) continue;  // (not squaredNorm: a history below 1e-162 is one too)
       std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
       if (new_to_old) {
         a = old_to_new[a];
@@ -131,6 +131,12 @@ void NeighborList::rebuild_with_history(const Particles& particles, double skin,
   std::sort(contacts.begin(), contacts.end(), [](const SeedContact& l, const SeedContact& r) {
     return std::tie(l.first, l.second) < std::tie(r.first, r.second);
   });
+  for (std::size_t c = 1; c < contacts.size(); ++c) {
+    if (contacts[c].first == contacts[c - 1].first && contacts[c].second == contacts[c - 1].second)
+      throw std::runtime_error("contact history: the pair (" + std::to_string(contacts[c].first) + ", " +
+                               std::to_string(contacts[c].second) +
+                               ") is given twice; the restart state is damaged");
+  }
   build(particles, skin, contacts, std::numeric_limits<double>::infinity());
 }
 
@@ -201,8 +207,8 @@ void NeighborList::build(const Particles& particles, double skin,
 }
 
 void NeighborList::select_contacts(const Particles& particles, double contact_skin) {
-  if (particles.size() != pairs_.row_count())
-    throw std::logic_error("select_contacts: the particles changed since the build");
+  if (pairs_.row_start.size() != particles.size() + 1 || particles.size() != pairs_.row_count())
+    throw std::logic_error("select_contacts: no list built for these particles");
   // The pairs with history, copied out before the list is rewritten (in pair order, so sorted).
   active_contacts(pairs_, nullptr, particles.size(), carried_);
   select(particles, contact_skin, carried_);

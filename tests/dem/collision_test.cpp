@@ -161,8 +161,8 @@ TEST(Collision, FrictionalCollisionConservesMomentumAndAngularMomentum) {
   EXPECT_LT(sim.kinetic_energy(), 0.99 * e0);  // the contact did dissipate
 }
 
-// The force loop skips open pairs whose slots it knows are zero; a contact that opens must still
-// lose its history, force and torque at once, and then play no part in the gather.
+// The force loop does not test the pairs of its contact list: the kernel must give a contact that
+// opens no history, force or torque at once, so that it plays no part in the gather.
 TEST(Collision, OpeningContactsDeleteTheirHistory) {
   const ContactParameters law{2e5, 2e5 * 2 / 7, 50.0, 0.0, 0.5};
   SimulationSettings s = floor_only(law, 0.5, 0.0);
@@ -199,10 +199,8 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
   // All three are apart now (no gravity): nothing may remain of either contact.
   const Particles& p = sim.particles();
   ASSERT_GT((p.position[0] - p.position[1]).norm(), 1.0);
-  const PairList& pl = sim.neighbors().pairs();
-  ASSERT_GT(pl.pair_count(), 0u);
-  for (std::size_t i = 0; i < pl.row_count(); ++i)
-    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) EXPECT_EQ(pl.shear.get(k), Vec3::Zero());
+  ASSERT_GT(sim.neighbors().pairs().pair_count(), 0u);  // still a Verlet pair
+  EXPECT_TRUE(sim.pair_history().empty());
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_GT(p.position[i].z(), 0.5);
     EXPECT_EQ(sim.wall_shear_on(WallKind::kFloor, i), Vec3::Zero());

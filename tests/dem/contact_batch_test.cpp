@@ -136,6 +136,29 @@ TEST(ContactBatch, EveryInstructionSetGivesTheScalarLawsBits) {
   EXPECT_GE(tested, 1);
 }
 
+// The kernel writes the histories of its contacts' blocks of lanes only: a contact list pads
+// each block of rows to whole blocks, and the next block (another thread's, maybe) is untouched.
+TEST(ContactBatch, HistoriesPastTheLastBlockOfLanesAreUntouched) {
+  const ContactParameters law{2e5, 2e5 * 2 / 7, 50, 30, 0.4};
+  const std::vector<Contact> contacts = random_contacts(5);
+  for (KernelIsa isa : {KernelIsa::kBaseline, KernelIsa::kAvx2, KernelIsa::kAvx512}) {
+    if (!kernel_isa_available(isa)) continue;
+    SCOPED_TRACE(std::string(kernel_isa_name(isa)));
+    ShearLanes history;
+    history.assign(2 * kContactBlock);
+    const Vec3 sentinel(1.25, -2.5, 3.75);
+    for (std::size_t q = 0; q < 2 * kContactBlock; ++q) history.set(q, q < contacts.size() ? contacts[q].shear : sentinel);
+    ContactBatch batch(isa);
+    batch.reset(2 * kContactBlock);  // room for two blocks, five contacts in it
+    for (const Contact& c : contacts)
+      batch.add(c.separation, c.velocity, c.spin_row, c.spin_partner, c.radius_row,
+                c.radius_partner, c.mass_row, c.mass_partner);
+    batch.evaluate(law, 1e-4, history.block_at(0));
+    EXPECT_NE(history.get(1), contacts[1].shear);  // evaluated
+    for (std::size_t q = kContactBlock; q < 2 * kContactBlock; ++q) EXPECT_EQ(history.get(q), sentinel) << "lane " << q;
+  }
+}
+
 TEST(ContactBatch, KernelNamesAreCheckedAgainstTheMachine) {
   EXPECT_EQ(kernel_isa_from_name("baseline"), KernelIsa::kBaseline);
   try {

@@ -84,13 +84,16 @@ TEST(ContactList, HowTightItIsChangesNoBit) {
   EXPECT_EQ(by_id(tight), by_id(loose));
   // The list's layout after many selections: each block of rows from a whole block of lanes on,
   // its rows one after the other, each sorted and within the Verlet list; an open pair holds no
-  // history, and the touching ones do (the last step's evaluation saw these positions).
+  // history (the last step's evaluation saw these positions), and some touching ones do.
   const PairList& pl = tight.neighbors().pairs();
   const Particles& p = tight.particles();
   std::size_t with_history = 0, open = 0;
   for (std::size_t i = 0; i < pl.row_count(); ++i) {
     if (i % PairList::kRowsPerBlock == 0) {
       EXPECT_EQ(pl.contact_start[i] % kContactBlock, 0u) << "row " << i;
+      if (i > 0) {
+        EXPECT_GE(pl.contact_start[i], pl.contact_end[i - 1]) << "row " << i;  // no overlap
+      }
     } else {
       EXPECT_EQ(pl.contact_start[i], pl.contact_end[i - 1]) << "row " << i;
     }

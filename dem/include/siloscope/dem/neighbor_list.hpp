@@ -46,7 +46,9 @@ struct PairList {
   std::vector<std::uint32_t> contact_start;  // size N + 1; contact_start[N]: contacts and padding
   std::vector<std::uint32_t> contact_end;    // size N
   std::vector<std::uint32_t> partner;        // per contact
-  ShearLanes shear;  // per contact: Delta s_t of i relative to j; zero when not in contact
+  // Per contact: Delta s_t of i relative to j; zero when not in contact. (The padding's lanes hold
+  // whatever the kernel left there, possibly NaN; nothing reads them.)
+  ShearLanes shear;
   // The contact list seen from j: for each particle the contacts where it is the partner,
   // ascending (entries [incoming_start[j], incoming_start[j + 1])).
   std::vector<std::uint32_t> incoming_start;

@@ -177,6 +177,7 @@ class Simulation {
   // for the beads far from all of them, most beads, at one byte's load). Set from the lists by
   // note_wall_records, after every change of them.
   std::vector<std::uint8_t> wall_records_;
+  static_assert(kWallCount <= 8, "wall_records_ holds one bit per wall");
   void note_wall_records();
   double time_ = 0.0;
   std::int64_t step_ = 0;
@@ -202,7 +203,7 @@ void Simulation::for_each_pair_history(Visitor&& visit) const {
   for (std::size_t i = 0; i < rows; ++i)
     for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
       const Vec3 shear = pl.shear.get(k);
-      if (shear.squaredNorm() != 0.0) visit(static_cast<std::uint32_t>(i), pl.partner[k], shear);
+      if (shear != Vec3::Zero()) visit(static_cast<std::uint32_t>(i), pl.partner[k], shear);
     }
 }
 
