@@ -190,7 +190,7 @@ void Simulation::compute_forces(double closing_kick) {
   // Rows go in fixed blocks, whatever the thread count: a block's contact list is gathered into
   // lanes (ContactBatch), evaluated a SIMD vector at a time with its history in place (the open
   // pairs get zeros there), and scattered back in row order. Blocks of 64 rows (a batch of ~180
-  // contacts, 36 kB) ran 7-10% faster than blocks of 16 on the benchmark work, 128 no faster.
+  // contacts, 36 kB) ran 8-12% faster than blocks of 16 on the benchmark work, 128 no faster.
   constexpr std::size_t kRows = kRowsPerBlock;
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const auto team = static_cast<std::size_t>(omp_get_max_threads());

@@ -24,7 +24,7 @@ struct CellGrid {
   std::size_t cell_count() const { return static_cast<std::size_t>(nx) * ny * nz; }
 };
 
-// The Verlet list and, inside it, the contact list the force loop walks.
+// The Verlet list and the contact list selected from it, which the force loop walks.
 //
 // Row i has one slot per Verlet pair (i, j > i), the pairs closer than a_i + a_j + skin at the
 // last build: slots [row_start[i], row_start[i + 1]), with the partners in `candidate`, each row
