@@ -100,19 +100,6 @@ void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* ne
   }
 }
 
-// `values` holding `size` copies of `value`; one that must grow gets a new array with the old one
-// freed first (assign would hold both at once: a run's memory peak is set here), and 1/8 more
-// room, so that a list that grows a little at each selection is not allocated (and its pages
-// faulted in) again each time.
-template <class Vector, class Value>
-void reassign(Vector& values, std::size_t size, const Value& value) {
-  if (size > values.capacity()) {
-    Vector().swap(values);
-    values.reserve(size + size / 8);
-  }
-  values.assign(size, value);
-}
-
 }  // namespace
 
 void NeighborList::rebuild(const Particles& particles, double skin,

@@ -66,22 +66,29 @@ constexpr std::size_t contact_offset(std::size_t q) {
 // contact list keeps them so from step to step, and the kernel reads and writes them in place
 // (issue 6: a history is not copied into the batch and back at every step).
 inline constexpr std::size_t kShearBlockSize = 3 * kContactBlock;  // doubles
+
+// `values` holding `size` copies of `value`; one that must grow gets a new array with the old one
+// freed first (assign would hold both at once: a run's memory peak is set where the contact list
+// is selected), and 1/8 more room, so that a list that grows a little at each selection is not
+// allocated (and its pages faulted in) again each time.
+template <class Vector, class Value>
+void reassign(Vector& values, std::size_t size, const Value& value) {
+  if (size > values.capacity()) {
+    Vector().swap(values);
+    values.reserve(size + size / 8);
+  }
+  values.assign(size, value);
+}
+
 constexpr std::size_t shear_offset(std::size_t c) {
   return c / kContactBlock * kShearBlockSize + c % kContactBlock;
 }
 class ShearLanes {
  public:
-  // Room for `contacts` (rounded up to whole blocks), all zero. Storage that must grow is freed
-  // first (no old and new at once) and gets 1/8 more room (not allocated again at every growth).
+  // Room for `contacts` (rounded up to whole blocks), all zero (reassign).
   void assign(std::size_t contacts) {
-    const std::size_t blocks = (contacts + kContactBlock - 1) / kContactBlock;
-    if (blocks > blocks_.capacity()) {
-      std::vector<Block>().swap(blocks_);
-      blocks_.reserve(blocks + blocks / 8);
-    }
-    blocks_.assign(blocks, Block{});
+    reassign(blocks_, (contacts + kContactBlock - 1) / kContactBlock, Block{});
   }
-  std::size_t capacity() const { return blocks_.size() * kContactBlock; }
   Vec3 get(std::size_t c) const {
     const double* s = lanes() + shear_offset(c);
     return {s[0], s[kContactBlock], s[2 * kContactBlock]};
