@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6: Siloscope vs LAMMPS on the reference work (N = 20000, d = 1, R = 10, `landry`,
+# Siloscope vs LAMMPS on the reference work (N = 20000, d = 1, R = 10, `landry`,
 # cylinder sliding up at 0.001 d/tau), same settled packing, same skin and rebuild rule.
 #
 #   bench/vs_lammps.sh [--reps K] [--nsteps S] [--threads "1 2"] [--packing FILE.h5]

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Check that LAMMPS, given Siloscope's coefficients after the conversion below, applies
-the force law of shared/physics.md (issue 6).
+the force law of docs/physics.md.
 
 Three contacts are set up in bench/lammps/two_bead.in at a prescribed overlap and relative
 normal + tangential (+ rolling) velocity: bead-bead, bead-floor (zplane) and bead-cylinder

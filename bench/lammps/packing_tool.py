@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Packings for the Siloscope <-> LAMMPS benchmark (issue 6).
+"""Packings for the Siloscope <-> LAMMPS benchmark.
 
 Subcommands
   insert     random non-overlapping (sequential) insertion of N beads in a tall cylinder at a
