@@ -11,7 +11,8 @@ add_library(siloscope_dem
   src/progress.cpp
   src/analysis.cpp
   src/contact_batch.cpp
-  src/thread_balance.cpp)
+  src/thread_balance.cpp
+  src/packing_import.cpp)
 add_library(Siloscope::dem ALIAS siloscope_dem)
 
 # The lane kernel (contact_batch.hpp), compiled once per instruction set and chosen at run time.

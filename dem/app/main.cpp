@@ -16,6 +16,7 @@
 #include "siloscope/dem/analysis.hpp"
 #include "siloscope/dem/progress.hpp"
 #include "siloscope/dem/frame_spool.hpp"
+#include "siloscope/dem/packing_import.hpp"
 #include "siloscope/dem/protocol.hpp"
 #include "siloscope/dem/version.hpp"
 #include "siloscope/dem/run_file.hpp"
@@ -154,6 +155,23 @@ int resume(const std::string& out, int threads, double stop_at) {
   return execute(protocol, "resumed " + checkpoint, out, true, stop_at);
 }
 
+int import(const std::string& path, const std::string& format_name, double silo_radius,
+           const UnitConversion& units, const std::string& out, bool force) {
+  const PackingFormat format = parse_packing_format(format_name);
+  const ForeignPacking packing = read_foreign_packing(path, format);
+  const ImportReport r = import_packing(packing, units, silo_radius, path, out, force);
+  std::printf("dem: imported %zu beads from %s (%s%s), d = %.6g to %.6g, top of the column %.6g d\n",
+              r.beads, path.c_str(), to_string(format),
+              format == PackingFormat::LammpsData ? "" : (", step " + std::to_string(packing.timestep)).c_str(),
+              r.diameter_min, r.diameter_max, r.top);
+  if (!r.has_velocity) std::printf("dem: the file has no velocities: set to zero\n");
+  if (!r.has_angular_velocity) std::printf("dem: the file has no angular velocities: set to zero\n");
+  std::printf("dem: no contact history is carried over: every tangential spring starts released\n");
+  std::printf("dem: wrote %s; use it with --set initial.packing=%s --set silo.radius=%g\n", out.c_str(),
+              out.c_str(), silo_radius);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -193,6 +211,22 @@ int main(int argc, char** argv) {
   std::string analyze_path;
   analyze_cmd->add_option("run", analyze_path, "run file")->required()->check(CLI::ExistingFile);
 
+  CLI::App* import_cmd =
+      app.add_subcommand("import", "bring a LAMMPS or LIGGGHTS packing in as a packing file for initial.packing");
+  std::string import_path, import_format, import_out;
+  double import_radius = 0.0;
+  UnitConversion import_units;
+  import_cmd->add_option("file", import_path, "LAMMPS data file or LAMMPS/LIGGGHTS text dump")->required();
+  import_cmd->add_option("--format", import_format, "lammps-data, lammps-dump or liggghts-dump")->required();
+  import_cmd->add_option("--silo-radius", import_radius, "silo radius R in bead diameters d (the length unit)")
+      ->required();
+  import_cmd->add_option("--out,-o", import_out, "packing file to write (HDF5)")->required();
+  import_cmd->add_option("--length-unit", import_units.length,
+                         "the file's length of one d (default 1: the file is in units of d)");
+  import_cmd->add_option("--gravity", import_units.gravity,
+                         "g in the file's units (default 1), for velocities and spins");
+  import_cmd->add_flag("--force", force, "overwrite the output file if it exists");
+
   CLI::App* keys_cmd = app.add_subcommand("keys", "list every scenario key with its unit");
   CLI::App* show_cmd = app.add_subcommand("show", "print the resolved scenario as TOML");
   show_cmd->add_option("scenario", scenario, "scenario TOML file")->check(CLI::ExistingFile);
@@ -206,6 +240,7 @@ int main(int argc, char** argv) {
       std::cout << summarize(read_run_file(analyze_path));
       return 0;
     }
+    if (*import_cmd) return import(import_path, import_format, import_radius, import_units, import_out, force);
     if (*keys_cmd) {
       std::cout << scenario_keys_help();
       return 0;

@@ -7,6 +7,8 @@ add_executable(dem_tests
   column_test.cpp
   restart_test.cpp
   measure_test.cpp
-  thread_balance_test.cpp)
+  thread_balance_test.cpp
+  import_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
+target_compile_definitions(dem_tests PRIVATE SILOSCOPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
