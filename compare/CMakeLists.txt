@@ -1,26 +1,35 @@
 # compare: fitting continuum models to measured profiles (GSL nonlinear least squares) and the
 # statistics of a comparison (the core), and the sweep machinery of the `compare` CLI on top of it:
 # DEM cases run through the dem CLI and cached, seed ensembles, tables, HDF5 summary, plots.
+# The fitting core knows profiles and continuum models only (no dem): the Python module links it.
+add_library(siloscope_compare_core
+  src/bound_transform.cpp
+  src/fit.cpp
+  src/profile_data.cpp
+  src/statistics.cpp
+)
+add_library(Siloscope::compare_core ALIAS siloscope_compare_core)
+target_include_directories(siloscope_compare_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(siloscope_compare_core PUBLIC cxx_std_20)
+target_link_libraries(siloscope_compare_core PUBLIC Siloscope::continuum PRIVATE GSL::gsl)
+set_target_properties(siloscope_compare_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(siloscope_compare
   src/analysis.cpp
-  src/bound_transform.cpp
   src/case_cache.cpp
   src/default_scenario.cpp
   src/ensemble.cpp
-  src/fit.cpp
   src/job_runner.cpp
   src/pipeline.cpp
   src/plots.cpp
-  src/profile_data.cpp
   src/range.cpp
   src/report.cpp
-  src/statistics.cpp
   src/sweep.cpp
 )
 add_library(Siloscope::compare ALIAS siloscope_compare)
 target_include_directories(siloscope_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(siloscope_compare PUBLIC cxx_std_20)
-target_link_libraries(siloscope_compare PUBLIC Siloscope::continuum Siloscope::dem
+target_link_libraries(siloscope_compare PUBLIC Siloscope::compare_core Siloscope::continuum Siloscope::dem
                       PRIVATE GSL::gsl toml11::toml11)
 
 add_executable(compare app/main.cpp)

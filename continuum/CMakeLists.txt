@@ -12,6 +12,8 @@ add_library(siloscope_continuum
 add_library(Siloscope::continuum ALIAS siloscope_continuum)
 target_include_directories(siloscope_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(siloscope_continuum PUBLIC cxx_std_20)
+# Position-independent, so that the Python module (a shared object) can link it.
+set_target_properties(siloscope_continuum PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # SUNDIALS stays private: no SUNDIALS type appears in a public header.
 target_link_libraries(siloscope_continuum PRIVATE
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared

@@ -13,6 +13,7 @@ packages=(
   libeigen3-dev libsundials-dev libgsl-dev libhdf5-dev hdf5-tools
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtoml11-dev
   gnuplot-nox python3 python3-h5py
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do
