@@ -22,6 +22,7 @@ add_library(siloscope_compare
   src/job_runner.cpp
   src/pipeline.cpp
   src/plots.cpp
+  src/profile_file.cpp
   src/range.cpp
   src/report.cpp
   src/sweep.cpp
