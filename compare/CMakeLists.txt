@@ -9,12 +9,14 @@ add_library(siloscope_compare
   src/ensemble.cpp
   src/fit.cpp
   src/job_runner.cpp
+  src/local_executor.cpp
   src/pipeline.cpp
   src/plots.cpp
   src/profile_data.cpp
   src/range.cpp
   src/report.cpp
   src/statistics.cpp
+  src/slurm_executor.cpp
   src/sweep.cpp
 )
 add_library(Siloscope::compare ALIAS siloscope_compare)

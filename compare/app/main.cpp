@@ -9,11 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "siloscope/compare/default_scenario.hpp"
 #include "siloscope/compare/pipeline.hpp"
 #include "siloscope/compare/range.hpp"
+#include "siloscope/compare/slurm_executor.hpp"
 
 namespace fs = std::filesystem;
 using namespace siloscope::compare;
@@ -74,7 +76,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--cache", cache_dir, "DEM case cache (default: RESULTS/cases); may be shared");
   app.add_option("--format", format_text, "stdout table: markdown, csv or json")->capture_default_str();
-  app.add_option("--jobs,-j", jobs, "dem processes at once (each --threads 1)")->capture_default_str();
+  app.add_option("--jobs,-j", jobs, "dem processes at once (local executor)")->capture_default_str();
+  std::string executor_name = "local";
+  SlurmOptions slurm;
+  app.add_option("--executor", executor_name,
+                 "where the DEM cases run: local (here, --jobs at a time) or slurm (one job "
+                 "array; see README 'On a cluster')")
+      ->capture_default_str();
+  app.add_option("--threads", slurm.threads,
+                 "OpenMP threads of each dem run (Slurm: --cpus-per-task)")
+      ->capture_default_str();
+  app.add_option("--slurm-opt", slurm.sbatch,
+                 "pass an option to sbatch as it is, e.g. --slurm-opt=--partition=short (repeatable)");
+  app.add_option("--retries", slurm.retries, "Slurm: resubmissions of a failed task")
+      ->capture_default_str();
+  app.add_flag("--submit-only", slurm.submit_only,
+               "Slurm: submit the missing cases and return; the same command without it collects");
+  app.add_option("--slurm-poll", slurm.poll_seconds, "Slurm: seconds between two squeue calls")
+      ->capture_default_str();
   app.add_option("--window-top", window.exclude_top,
                  "fit window: leave out this many bead diameters below the free surface")
       ->capture_default_str();
@@ -170,7 +189,23 @@ int main(int argc, char** argv) {
       RunnerOptions runner;
       runner.parallel = jobs;
       runner.progress = progress_wanted();
-      const SweepRun run = run_sweep(cache, sweep, runner);
+      std::unique_ptr<Executor> executor;
+      if (executor_name == "local")
+        executor = std::make_unique<LocalExecutor>(slurm.threads);
+      else if (executor_name == "slurm")
+        executor = std::make_unique<SlurmExecutor>(cache.cache_dir(), slurm);
+      else
+        throw std::invalid_argument("--executor '" + executor_name + "': use local or slurm");
+      if (executor_name == "local" && (slurm.submit_only || !slurm.sbatch.empty()))
+        throw std::invalid_argument("--submit-only and --slurm-opt need --executor slurm");
+      const SweepRun run = run_sweep(cache, sweep, *executor, runner);
+      if (run.pending > 0) {
+        status(std::to_string(run.pending) + " DEM case(s) queued or running in Slurm (cache " +
+               cache.cache_dir().string() +
+               "); run the same command without --submit-only to wait for them and write the "
+               "tables");
+        return 0;
+      }
       status(std::to_string(run.total) + " DEM cases (" + std::to_string(run.plan.points.size()) +
              " points x " + std::to_string(seeds) + " seeds" +
              (run.packings.empty() ? "" : " + " + std::to_string(run.packings.size()) + " packings") +

@@ -149,42 +149,42 @@ Case CaseCache::resolve(const CaseSpec& spec) const {
 }
 
 std::size_t CaseCache::ensure(const std::vector<Case>& cases, const RunnerOptions& options) const {
-  std::vector<Job> jobs;
+  LocalExecutor local(1);
+  return ensure(cases, local, options);
+}
+
+std::size_t CaseCache::ensure(const std::vector<Case>& cases, Executor& executor,
+                              const RunnerOptions& options) const {
+  std::vector<CaseTask> tasks;
   std::vector<const Case*> owners;
   std::set<std::string> seen;
   for (const Case& c : cases) {
     if (c.done() || !seen.insert(c.key).second) continue;
-    // A case whose run was interrupted (a sweep stopped with Ctrl-C) has dem's checkpoint
-    // beside its run file: it is continued, not started again (dem refuses to start afresh over
-    // a run that can still be resumed).
-    const bool interrupted = fs::exists(c.run_path().string() + ".checkpoint");
-    std::vector<std::string> argv =
-        interrupted ? std::vector<std::string>{dem_, "resume", c.run_path().string(), "--threads", "1"}
-                    : std::vector<std::string>{dem_, "run", c.scenario_path().string(), "--out",
-                                               c.run_path().string(), "--threads", "1"};
-    jobs.push_back({c.label, std::move(argv), c.log_path().string(), c.dir.string()});
+    tasks.push_back({c.label, c.dir});
     owners.push_back(&c);
   }
-  if (jobs.empty()) return 0;
-  const std::vector<JobResult> results = run_jobs(jobs, options);
+  if (tasks.empty()) return 0;
+  const std::vector<TaskOutcome> outcomes = executor.run(tasks, dem_, options);
   std::string failures;
   std::size_t failed = 0;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (results[i].exit_code == 0 && owners[i]->done()) continue;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (owners[i]->done() || outcomes[i].pending) continue;
     ++failed;
     if (failed <= 3) {
       const std::string last = last_line_of(owners[i]->log_path().string());
-      failures += (failures.empty() ? "" : "; ") + owners[i]->label + " (exit " +
-                  std::to_string(results[i].exit_code) + ", " +
+      const std::string why = outcomes[i].detail.empty()
+                                  ? "exit " + std::to_string(outcomes[i].exit_code)
+                                  : outcomes[i].detail;
+      failures += (failures.empty() ? "" : "; ") + owners[i]->label + " (" + why + ", " +
                   owners[i]->log_path().string() + (last.empty() ? "" : ": " + last) + ")";
     }
   }
   if (failed > 0)
-    throw std::runtime_error(std::to_string(failed) + " of " + std::to_string(jobs.size()) +
+    throw std::runtime_error(std::to_string(failed) + " of " + std::to_string(tasks.size()) +
                              " DEM runs failed: " + failures +
                              (failed > 3 ? "; ..." : "") +
                              "; the finished ones are cached, fix the input and run again");
-  return jobs.size();
+  return tasks.size();
 }
 
 }  // namespace siloscope::compare

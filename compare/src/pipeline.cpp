@@ -25,6 +25,12 @@ dem::RunData read_run(const std::string& path) {
 }
 
 SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, const RunnerOptions& runner) {
+  LocalExecutor local(1);
+  return run_sweep(cache, options, local, runner);
+}
+
+SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, Executor& executor,
+                   const RunnerOptions& runner) {
   SweepRun run;
   run.plan = plan_sweep(cache, options);
   std::set<std::string> keys;
@@ -33,7 +39,13 @@ SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, const Ru
   RunnerOptions r = runner;
   if (!run.packings.empty()) {
     r.noun = "packings";
-    run.started += cache.ensure(run.packings, r);
+    run.started += cache.ensure(run.packings, executor, r);
+    for (const Case& c : run.packings) run.pending += !c.done();
+    // The cases name their packing's run file: they wait for the packings (--submit-only).
+    if (run.pending > 0) {
+      run.total = keys.size();
+      return run;
+    }
     attach_packings(run.plan, run.packings);
   }
   std::vector<Case> all;
@@ -45,7 +57,11 @@ SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, const Ru
     run.cases.push_back(std::move(seeds));
   }
   r.noun = "DEM cases";
-  run.started += cache.ensure(all, r);
+  run.started += cache.ensure(all, executor, r);
+  std::set<std::string> waiting;
+  for (const Case& c : all)
+    if (!c.done()) waiting.insert(c.key);
+  run.pending = waiting.size();
   run.total = keys.size();
   return run;
 }

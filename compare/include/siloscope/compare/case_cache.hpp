@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "siloscope/compare/executor.hpp"
 #include "siloscope/compare/job_runner.hpp"
 
 namespace siloscope::compare {
@@ -61,6 +62,10 @@ class CaseCache {
   // each case once even if listed twice, options.parallel at a time. Returns how many DEM runs
   // it started. Throws std::runtime_error naming every failed case and its log.
   std::size_t ensure(const std::vector<Case>& cases, const RunnerOptions& options) const;
+  // The same through an executor (e.g. a Slurm job array); a case the executor left pending
+  // (queued or running) is neither done nor failed. Returns how many cases it handed over.
+  std::size_t ensure(const std::vector<Case>& cases, Executor& executor,
+                     const RunnerOptions& options) const;
 
  private:
   std::filesystem::path cache_dir_;

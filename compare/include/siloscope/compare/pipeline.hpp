@@ -20,10 +20,16 @@ struct SweepRun {
   SweepPlan plan;
   std::size_t started = 0;                  // DEM runs started by this call
   std::size_t total = 0;                    // distinct DEM cases of the sweep, packings included
+  // Cases still queued or running (an executor that returns after submitting); the sweep can
+  // be analysed only when this is 0. With shared packings still pending, cases is empty.
+  std::size_t pending = 0;
 };
 
 // Plans the sweep, runs the missing packings, then the missing cases (runner.parallel at a time).
 SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, const RunnerOptions& runner);
+// The same through an executor (local processes or a batch queue).
+SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, Executor& executor,
+                   const RunnerOptions& runner);
 
 // Reads the runs of every point and analyses them. The stage is the plan's unless overridden.
 std::vector<PointResult> analyze_sweep(const SweepRun& run, EnsembleOptions ensemble,
