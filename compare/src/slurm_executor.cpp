@@ -210,10 +210,15 @@ while kill -0 "$pid" 2>/dev/null; do wait "$pid"; done
 wait "$pid"
 rc=$?
 if [ ! -e run.h5 ] && [ -e run.h5.checkpoint ] && { [ "$rc" -eq 3 ] || [ "$stop" = 1 ]; }; then
-  # Stopped with a checkpoint: back into the queue, to continue with `dem resume`. A task that
-  # was cancelled cannot be requeued and ends here.
-  echo "siloscope task: job $SLURM_JOB_ID stopped by a signal with a checkpoint; requeueing" >>dem.log
-  scontrol requeue "$SLURM_JOB_ID" >>dem.log 2>&1 && exit 0
+  # Stopped with a checkpoint while the task still runs (the warning before its time limit):
+  # back into the queue, to continue with `dem resume`. A cancelled task (scancel also sends
+  # SIGTERM) or one past its limit is not RUNNING any more and stays ended.
+  state=$(squeue --noheader --jobs="$SLURM_JOB_ID" --format=%T 2>/dev/null)
+  if [ "$state" = RUNNING ]; then
+    echo "siloscope task: job $SLURM_JOB_ID stopped by a signal with a checkpoint; requeueing" >>dem.log
+    scontrol requeue "$SLURM_JOB_ID" >>dem.log 2>&1 && exit 0
+  fi
+  echo "siloscope task: job $SLURM_JOB_ID stopped ($state) with a checkpoint" >>dem.log
 fi
 exit "$rc"
 )SCRIPT";

@@ -13,3 +13,12 @@ target_link_libraries(compare_tests PRIVATE Siloscope::compare GTest::gtest_main
 target_compile_definitions(compare_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>")
 add_dependencies(compare_tests dem)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# slurm_tests: compare --executor slurm through a real Slurm (scripts/slurm-local.sh); the tests
+# share the cluster's CPUs and run one at a time.
+add_executable(slurm_tests slurm_test.cpp)
+target_link_libraries(slurm_tests PRIVATE Siloscope::compare GTest::gtest_main)
+target_compile_definitions(slurm_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>"
+                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>")
+add_dependencies(slurm_tests dem compare)
+gtest_discover_tests(slurm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK slurm)
