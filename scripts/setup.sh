@@ -13,6 +13,7 @@ packages=(
   libeigen3-dev libsundials-dev libgsl-dev libhdf5-dev hdf5-tools
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtoml11-dev
   gnuplot-nox python3 python3-h5py
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -37,8 +38,28 @@ cmake --build build -j "$jobs" >build/build.log 2>&1 \
 case "$mode" in
   build) ;;
   run)  exec "$root/scripts/main-job.sh" ;;
-  # ctest runs one test process per core, each single-threaded: OpenMP teams on top of that
-  # would oversubscribe the cores, and spinning threads then wait for descheduled ones. Tests
-  # that need a team size set it themselves.
-  test) OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE exec ctest --test-dir build --output-on-failure -j "$jobs" ;;
+  test)
+    # compare's Slurm tests run against a one-node cluster on this machine, brought up for the
+    # tests and taken down after them, unless one already answers (then it is left as it is).
+    # Starting it needs root (or sudo); without it those tests are skipped and say why.
+    slurm_local=(env "SILOSCOPE_SLURM_DIR=${SILOSCOPE_SLURM_DIR:-/tmp/siloscope-slurm}")
+    if ! squeue --noheader >/dev/null 2>&1; then
+      [ "$(id -u)" -eq 0 ] || slurm_local=(sudo -n "${slurm_local[@]}")
+      if "${slurm_local[@]}" true 2>/dev/null; then
+        export SLURM_CONF=${SILOSCOPE_SLURM_DIR:-/tmp/siloscope-slurm}/slurm.conf
+        if "${slurm_local[@]}" bash scripts/slurm-local.sh status >/dev/null 2>&1; then
+          slurm_local=()  # up already (another run's): use it, leave it up
+        else
+          trap '"${slurm_local[@]}" bash scripts/slurm-local.sh stop >/dev/null' EXIT
+          "${slurm_local[@]}" bash scripts/slurm-local.sh start
+        fi
+      else
+        echo "setup: cannot start a local Slurm without root; the Slurm tests will be skipped" >&2
+      fi
+    fi
+    # ctest runs one test process per core, each single-threaded: OpenMP teams on top of that
+    # would oversubscribe the cores, and spinning threads then wait for descheduled ones. Tests
+    # that need a team size set it themselves.
+    OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE ctest --test-dir build --output-on-failure -j "$jobs"
+    ;;
 esac

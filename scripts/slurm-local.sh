@@ -86,6 +86,8 @@ JobRequeue=1
 MinJobAge=600
 KillWait=30
 SchedulerType=sched/backfill
+# A requeued task waits for its begin time; look for it every 2 s, not every minute.
+SchedulerParameters=sched_interval=2,bf_interval=2
 NodeName=$node NodeAddr=127.0.0.1 NodeHostname=$(hostname) CPUs=$cpus RealMemory=$memory State=UNKNOWN
 PartitionName=local Nodes=$node Default=YES MaxTime=INFINITE State=UP OverSubscribe=NO
 EOF
