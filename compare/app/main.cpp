@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--cache", cache_dir, "DEM case cache (default: RESULTS/cases); may be shared");
   app.add_option("--format", format_text, "stdout table: markdown, csv or json")->capture_default_str();
-  app.add_option("--jobs,-j", jobs, "dem processes at once (local executor)")->capture_default_str();
+  app.add_option("--jobs,-j", jobs, "dem processes at once (local executor)")
+      ->capture_default_str();
   std::string executor_name = "local";
   SlurmOptions slurm;
   app.add_option("--executor", executor_name,
@@ -86,8 +87,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", slurm.threads,
                  "OpenMP threads of each dem run (Slurm: --cpus-per-task)")
       ->capture_default_str();
-  app.add_option("--slurm-opt", slurm.sbatch,
-                 "pass an option to sbatch as it is, e.g. --slurm-opt=--partition=short (repeatable)");
+  app.add_option(
+      "--slurm-opt", slurm.sbatch,
+      "pass an option to sbatch as it is, e.g. --slurm-opt=--partition=short (repeatable)");
   app.add_option("--retries", slurm.retries, "Slurm: resubmissions of a failed task")
       ->capture_default_str();
   app.add_flag("--submit-only", slurm.submit_only,

@@ -181,8 +181,7 @@ std::size_t CaseCache::ensure(const std::vector<Case>& cases, Executor& executor
   }
   if (failed > 0)
     throw std::runtime_error(std::to_string(failed) + " of " + std::to_string(tasks.size()) +
-                             " DEM runs failed: " + failures +
-                             (failed > 3 ? "; ..." : "") +
+                             " DEM runs failed: " + failures + (failed > 3 ? "; ..." : "") +
                              "; the finished ones are cached, fix the input and run again");
   return tasks.size();
 }

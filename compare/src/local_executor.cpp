@@ -25,8 +25,8 @@ std::vector<TaskOutcome> LocalExecutor::run(const std::vector<CaseTask>& tasks,
                                             const std::string& dem, const RunnerOptions& options) {
   std::vector<Job> jobs;
   for (const CaseTask& t : tasks)
-    jobs.push_back({t.label, dem_argv(dem, t.dir, threads_), (t.dir / "dem.log").string(),
-                    t.dir.string()});
+    jobs.push_back(
+        {t.label, dem_argv(dem, t.dir, threads_), (t.dir / "dem.log").string(), t.dir.string()});
   const std::vector<JobResult> results = run_jobs(jobs, options);
   std::vector<TaskOutcome> outcomes(tasks.size());
   for (std::size_t i = 0; i < results.size(); ++i) outcomes[i].exit_code = results[i].exit_code;

@@ -99,7 +99,8 @@ class FileLock {
  public:
   explicit FileLock(const fs::path& path) {
     fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
-    if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
     while (flock(fd_, LOCK_EX) != 0)
       if (errno != EINTR) {
         close(fd_);
@@ -117,8 +118,8 @@ class FileLock {
 // States after which a task runs no more (squeue's %T, sacct's State); anything else is still
 // queued or running, including REQUEUED after a task put itself back before its time limit.
 bool terminal(const std::string& state) {
-  static const std::set<std::string> ended{"COMPLETED", "CANCELLED",  "FAILED",        "TIMEOUT",
-                                           "NODE_FAIL", "PREEMPTED",  "BOOT_FAIL",     "DEADLINE",
+  static const std::set<std::string> ended{"COMPLETED",     "CANCELLED", "FAILED",    "TIMEOUT",
+                                           "NODE_FAIL",     "PREEMPTED", "BOOT_FAIL", "DEADLINE",
                                            "OUT_OF_MEMORY", "REVOKED"};
   return state.empty() || ended.count(state) > 0;
 }
@@ -133,8 +134,8 @@ bool running(const std::string& state) {
 std::map<std::string, std::string> task_states(const std::set<std::string>& ids) {
   std::map<std::string, std::string> states;
   if (ids.empty()) return states;
-  std::istringstream in(slurm({"squeue", "--me", "--noheader", "--array", "--states=all",
-                               "--format=%i|%T"}));
+  std::istringstream in(
+      slurm({"squeue", "--me", "--noheader", "--array", "--states=all", "--format=%i|%T"}));
   std::string line;
   while (std::getline(in, line)) {
     const auto bar = line.find('|');
@@ -244,7 +245,8 @@ void check_private_folder(const fs::path& path, const std::string& what) {
 }
 
 SlurmExecutor::SlurmExecutor(fs::path cache_dir, SlurmOptions options)
-    : cache_dir_(fs::absolute(cache_dir).lexically_normal()), work_dir_(cache_dir_ / "slurm"),
+    : cache_dir_(fs::absolute(cache_dir).lexically_normal()),
+      work_dir_(cache_dir_ / "slurm"),
       options_(std::move(options)) {
   if (options_.threads < 1) throw std::invalid_argument("--threads must be at least 1");
   if (options_.retries < 0) throw std::invalid_argument("--retries must be >= 0");
@@ -410,7 +412,8 @@ std::vector<TaskOutcome> SlurmExecutor::run(const std::vector<CaseTask>& tasks,
         (running(state) ? active : pending) += 1;
       } else {
         const std::string ended =
-            "Slurm task " + job[i] + (state.empty() ? " is no longer known to Slurm" : " ended " + state);
+            "Slurm task " + job[i] +
+            (state.empty() ? " is no longer known to Slurm" : " ended " + state);
         if (options.progress) std::fputs("\r\033[K", stderr);
         say(tasks[i].label + ": " + ended + " without its run file; " +
             (tasks[i].dir / "dem.log").string() + " ends:");
@@ -430,9 +433,10 @@ std::vector<TaskOutcome> SlurmExecutor::run(const std::vector<CaseTask>& tasks,
           settled[i] = true;
           --unsettled;
           ++failed;
-          outcomes[i].detail = ended + (options_.retries > 0 ? " after " + std::to_string(options_.retries) +
-                                                                   " retr" + (options_.retries == 1 ? "y" : "ies")
-                                                             : "");
+          outcomes[i].detail =
+              ended + (options_.retries > 0 ? " after " + std::to_string(options_.retries) +
+                                                  " retr" + (options_.retries == 1 ? "y" : "ies")
+                                            : "");
         }
       }
     }

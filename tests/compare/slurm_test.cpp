@@ -43,18 +43,33 @@ std::string slurm_missing() {
          "); start one with scripts/slurm-local.sh start and export SLURM_CONF";
 }
 
-#define REQUIRE_SLURM()                                     \
-  do {                                                      \
-    const std::string why = slurm_missing();                \
-    if (!why.empty()) GTEST_SKIP() << why;                  \
+#define REQUIRE_SLURM()                      \
+  do {                                       \
+    const std::string why = slurm_missing(); \
+    if (!why.empty()) GTEST_SKIP() << why;   \
   } while (0)
 
 // A sweep of tiny cases (100 beads, R = 2 d, no wall motion). long_cases: settle runs its full
 // 60 tau (about 2e7 particle-steps, several seconds) so that a task can be hit mid-run.
 Strings sweep_args(const std::string& mu, int seeds, bool long_cases) {
-  Strings args{compare_exe, "--mu", mu, "--seeds", std::to_string(seeds), "--radius", "2",
-               "--count", "100", "--dem", sc::testing::real_dem(), "--dem-set", "motion.wall=none",
-               "--dem-set", "time.dt=4e-4", "--no-plots", "--format", "csv"};
+  Strings args{compare_exe,
+               "--mu",
+               mu,
+               "--seeds",
+               std::to_string(seeds),
+               "--radius",
+               "2",
+               "--count",
+               "100",
+               "--dem",
+               sc::testing::real_dem(),
+               "--dem-set",
+               "motion.wall=none",
+               "--dem-set",
+               "time.dt=4e-4",
+               "--no-plots",
+               "--format",
+               "csv"};
   const Strings settle = long_cases ? Strings{"--dem-set", "settle.max_time=60", "--dem-set",
                                               "settle.ke_threshold=1e-9"}
                                     : Strings{"--dem-set", "settle.max_time=4"};
@@ -68,8 +83,8 @@ Strings with(Strings args, const Strings& more) {
 }
 
 Strings slurm_args(const fs::path& results, const fs::path& cache) {
-  return {"--executor", "slurm", "--slurm-poll", "0.5", "--results", results.string(), "--cache",
-          cache.string()};
+  return {"--executor", "slurm",          "--slurm-poll", "0.5",
+          "--results",  results.string(), "--cache",      cache.string()};
 }
 
 std::string read(const fs::path& path) {
@@ -95,8 +110,8 @@ std::string job_of(const fs::path& dir) {
 }
 
 std::string state_of(const std::string& id) {
-  const sc::CommandOutput out =
-      sc::capture({"squeue", "--noheader", "--array", "--states=all", "--jobs=" + id, "--format=%T"});
+  const sc::CommandOutput out = sc::capture(
+      {"squeue", "--noheader", "--array", "--states=all", "--jobs=" + id, "--format=%T"});
   std::string state = out.out.substr(0, out.out.find('\n'));
   return state;
 }
@@ -110,7 +125,8 @@ Strings wait_for_running(const fs::path& cache, std::size_t n) {
     for (const fs::path& d : case_dirs(cache)) {
       if (!fs::exists(d / "slurm.job")) continue;
       const std::string id = job_of(d);
-      if (state_of(id) == "RUNNING" && read(d / "dem.log").find("contact kernel") != std::string::npos)
+      if (state_of(id) == "RUNNING" &&
+          read(d / "dem.log").find("contact kernel") != std::string::npos)
         ids.push_back(id);
     }
     if (ids.size() >= n) return ids;
@@ -151,8 +167,8 @@ TEST(SlurmExecutor, SweepTableEqualsTheLocalOneAndShellTextStaysText) {
   const std::vector<fs::path> dirs = case_dirs(cache);
   ASSERT_EQ(dirs.size(), 4u);
   const std::string id = job_of(dirs.front());
-  const sc::CommandOutput recorded =
-      sc::capture({"squeue", "--noheader", "--array", "--states=all", "--jobs=" + id, "--format=%k"});
+  const sc::CommandOutput recorded = sc::capture(
+      {"squeue", "--noheader", "--array", "--states=all", "--jobs=" + id, "--format=%k"});
   EXPECT_EQ(recorded.out, comment + "\n");
   for (const auto& e : fs::recursive_directory_iterator(dir))
     EXPECT_NE(e.path().filename(), "pwned") << e.path();
@@ -190,7 +206,8 @@ TEST(SlurmExecutor, TaskSentSigtermRequeuesAndResumesToTheSameRunFile) {
   const Strings command = with(sweep_args("0.5", 1, true), slurm_args(dir / "results", cache));
   const sc::CommandOutput submitted = sc::capture(with(command, {"--submit-only"}));
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
-  EXPECT_TRUE(contains(submitted.err, "run the same command without --submit-only")) << submitted.err;
+  EXPECT_TRUE(contains(submitted.err, "run the same command without --submit-only"))
+      << submitted.err;
   const Strings ids = wait_for_running(cache, 1);
   ASSERT_EQ(ids.size(), 1u) << "the task did not start";
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -249,9 +266,10 @@ TEST(SlurmExecutor, SecondCompareAdoptsTheFirstOnesTasks) {
 TEST(SlurmExecutor, WithoutSlurmFailsAtOnceNamingWhatIsMissing) {
   const fs::path dir = sc::testing::scratch_dir("slurm-missing");
   const auto begin = std::chrono::steady_clock::now();
-  const sc::CommandOutput out = sc::capture(with(
-      {"/usr/bin/env", "PATH=" + (dir / "empty").string()},
-      with(sweep_args("0.5", 1, false), {"--executor", "slurm", "--results", (dir / "r").string()})));
+  const sc::CommandOutput out =
+      sc::capture(with({"/usr/bin/env", "PATH=" + (dir / "empty").string()},
+                       with(sweep_args("0.5", 1, false),
+                            {"--executor", "slurm", "--results", (dir / "r").string()})));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   EXPECT_EQ(out.exit_code, 1);

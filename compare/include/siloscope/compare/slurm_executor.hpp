@@ -15,12 +15,12 @@
 namespace siloscope::compare {
 
 struct SlurmOptions {
-  int threads = 1;                   // --cpus-per-task and OMP_NUM_THREADS of every task
-  std::vector<std::string> sbatch;   // options passed to sbatch as they are (--slurm-opt)
-  int retries = 1;                   // resubmissions of a failed task
-  bool submit_only = false;          // submit (or adopt) and return without waiting
-  double poll_seconds = 10.0;        // between two squeue calls while waiting
-  int signal_seconds = 120;          // SIGTERM this long before a task's time limit
+  int threads = 1;                  // --cpus-per-task and OMP_NUM_THREADS of every task
+  std::vector<std::string> sbatch;  // options passed to sbatch as they are (--slurm-opt)
+  int retries = 1;                  // resubmissions of a failed task
+  bool submit_only = false;         // submit (or adopt) and return without waiting
+  double poll_seconds = 10.0;       // between two squeue calls while waiting
+  int signal_seconds = 120;         // SIGTERM this long before a task's time limit
   std::string job_name = "siloscope";
 };
 
