@@ -199,6 +199,27 @@ TEST(SlurmExecutor, CancelledTaskIsReportedAndResubmitted) {
   fs::remove_all(dir);
 }
 
+TEST(SlurmExecutor, TaskThatFailsAgainAfterItsRetriesIsNamedWithItsLog) {
+  REQUIRE_SLURM();
+  const fs::path dir = sc::testing::scratch_dir("slurm-fail");
+  const fs::path cache = dir / "cache";
+  // dem accepts the scenario but its pour fails at run time, every time.
+  const sc::CommandOutput out = sc::capture(
+      with(sweep_args("0.5", 1, false),
+           with(slurm_args(dir / "results", cache),
+                {"--dem-set", "pour.volume_fraction=0.6", "--dem-set", "pour.max_attempts=1"})));
+  std::printf("%s", out.err.c_str());
+  EXPECT_EQ(out.exit_code, 1);
+  EXPECT_TRUE(contains(out.err, "ended FAILED without its run file")) << out.err;
+  EXPECT_TRUE(contains(out.err, "    dem: error: pour: placed only")) << out.err;
+  EXPECT_TRUE(contains(out.err, "(retry 1 of 1)")) << out.err;
+  EXPECT_TRUE(contains(out.err, "compare: error: 1 of 1 DEM runs failed: mu_w=0.5 d=1 seed=1"))
+      << out.err;
+  EXPECT_TRUE(contains(out.err, "after 1 retry")) << out.err;
+  EXPECT_FALSE(fs::exists(dir / "results" / "table.csv"));
+  fs::remove_all(dir);
+}
+
 TEST(SlurmExecutor, TaskSentSigtermRequeuesAndResumesToTheSameRunFile) {
   REQUIRE_SLURM();
   const fs::path dir = sc::testing::scratch_dir("slurm-requeue");
