@@ -185,8 +185,8 @@ shift 2
 cases=("$@")
 dir=${cases[$SLURM_ARRAY_TASK_ID]}
 # The case's scenario decides what runs: refuse a folder another user could have changed.
-if [ ! -d "$dir" ] || [ -L "$dir" ] || [ ! -O "$dir" ] ||
-   [ -n "$(find "$dir" -maxdepth 0 -perm /022)" ]; then
+if [ ! -d "$dir" ] || [ -L "$dir" ] || [ ! -O "$dir" ] || [ ! -O "$dir/scenario.toml" ] ||
+   [ -n "$(find "$dir" "$dir/scenario.toml" -maxdepth 0 -perm /022)" ]; then
   echo "siloscope task: $dir is not a folder of this user's that only they can write" >&2
   exit 2
 fi
@@ -262,13 +262,13 @@ SlurmExecutor::SlurmExecutor(fs::path cache_dir, SlurmOptions options)
                              first_line(probe.err.empty() ? probe.out : probe.err));
   std::error_code ec;
   fs::create_directories(work_dir_, ec);
-  const fs::path probe_file = work_dir_ / ".write-test";
-  if (!ec) {
-    std::ofstream test(probe_file);
-    if (!test) ec = std::make_error_code(std::errc::permission_denied);
+  bool writable = !ec && access(work_dir_.c_str(), W_OK) == 0;
+  if (writable) {
+    const fs::path probe_file = work_dir_ / ".write-test";
+    writable = static_cast<bool>(std::ofstream(probe_file) << "");
+    fs::remove(probe_file, ec);
   }
-  fs::remove(probe_file, ec);
-  if (ec || access(work_dir_.c_str(), W_OK) != 0)
+  if (!writable)
     throw std::runtime_error("--cache " + cache_dir_.string() +
                              " is not writable: Slurm tasks write their run files into it; give "
                              "--cache a folder of yours on a filesystem the compute nodes share");
@@ -289,7 +289,7 @@ std::vector<TaskOutcome> SlurmExecutor::run(const std::vector<CaseTask>& tasks,
   fs::create_directories(logs);
   // sbatch expands %A and %a in --output, %% is a plain '%', and a backslash turns every
   // expansion off: such a cache gets no task logs (dem.log is in the case folder either way).
-  std::string output = (logs / "%A_%a.out").string();
+  std::string output;
   if (work_dir_.string().find('\\') != std::string::npos) {
     output = "/dev/null";
   } else {
@@ -307,8 +307,14 @@ std::vector<TaskOutcome> SlurmExecutor::run(const std::vector<CaseTask>& tasks,
   auto submit = [&](const std::vector<std::size_t>& which) {
     for (std::size_t i : which) {
       check_private_folder(tasks[i].dir, "case folder");
-      if (!fs::is_regular_file(tasks[i].dir / "scenario.toml"))
+      const fs::path scenario = tasks[i].dir / "scenario.toml";
+      struct stat st {};
+      if (lstat(scenario.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
         throw std::runtime_error("case folder " + tasks[i].dir.string() + " has no scenario.toml");
+      if (st.st_uid != geteuid() || (st.st_mode & (S_IWGRP | S_IWOTH)))
+        throw std::runtime_error(scenario.string() +
+                                 " is not yours or is writable by group or others, who could "
+                                 "change what its task runs: chmod go-w it (and check it)");
     }
     write_atomically(script, slurm_task_script(), fs::perms::owner_all);
     for (std::size_t first = 0; first < which.size(); first += max_array) {

@@ -302,6 +302,19 @@ TEST(SlurmExecutor, WithoutSlurmFailsAtOnceNamingWhatIsMissing) {
   fs::remove_all(dir);
 }
 
+TEST(SlurmExecutor, CacheThatCannotBeWrittenIsNamed) {
+  REQUIRE_SLURM();
+  const fs::path dir = sc::testing::scratch_dir("slurm-readonly");
+  std::ofstream(dir / "file") << "a file, not a folder";
+  const sc::CommandOutput out = sc::capture(
+      with(sweep_args("0.5", 1, false), slurm_args(dir / "results", dir / "file" / "cache")));
+  EXPECT_EQ(out.exit_code, 1);
+  EXPECT_EQ(out.err, "compare: error: --cache " + (dir / "file" / "cache").string() +
+                         " is not writable: Slurm tasks write their run files into it; give "
+                         "--cache a folder of yours on a filesystem the compute nodes share\n");
+  fs::remove_all(dir);
+}
+
 TEST(SlurmExecutor, FolderOthersCanWriteIsRefused) {
   const fs::path dir = sc::testing::scratch_dir("slurm-perms");
   fs::create_directories(dir / "case");
