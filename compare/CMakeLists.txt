@@ -20,11 +20,13 @@ add_library(siloscope_compare
   src/default_scenario.cpp
   src/ensemble.cpp
   src/job_runner.cpp
+  src/local_executor.cpp
   src/pipeline.cpp
   src/plots.cpp
   src/profile_file.cpp
   src/range.cpp
   src/report.cpp
+  src/slurm_executor.cpp
   src/sweep.cpp
 )
 add_library(Siloscope::compare ALIAS siloscope_compare)
