@@ -6,7 +6,7 @@ The dump holds per bead: position, v_szz (its zz stress times volume, compressiv
   apparent mass  M_app = sum of the floor's vertical force / g        (g = 1)
   sigma_zz(z)    slabs of thickness DZ from z = 0, divided by the slab volume pi R^2 DZ;
                  'volume' shares each bead's stress among the slabs by the fraction of its
-                 volume inside each (physics.md's estimator), 'centre' puts it all in the
+                 volume inside each (docs/physics.md's estimator), 'centre' puts it all in the
                  slab of its centre (what LAMMPS's chunk/atom bin/1d does)
 Writes a CSV (z_lo,z_hi,sigma_zz_volume,sigma_zz_centre,phi_volume,n_centres) and prints
 one summary line.

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Check that LAMMPS, given Siloscope's coefficients after the conversion below, applies
-the force law of shared/physics.md (issue 6).
+the force law of docs/physics.md (issue 6).
 
 Three contacts are set up in bench/lammps/two_bead.in at a prescribed overlap and relative
 normal + tangential (+ rolling) velocity: bead-bead, bead-floor (zplane) and bead-cylinder
 (zcylinder, wall sliding along z).  LAMMPS runs with no integrator, so positions and velocities
 stay fixed and after K steps the tangential spring is K*dt*v_t (or Coulomb-capped).  The
-script evaluates physics.md's formula by hand (plain numpy, independent of LAMMPS's source)
+script evaluates docs/physics.md's formula by hand (plain numpy, independent of LAMMPS's source)
 and compares force and torque on every bead.
 
 Conversion (LAMMPS multiplies by sqrt(delta*R_eff), Siloscope by sqrt(delta/d)):
@@ -34,7 +34,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REL_TOL = 1e-9
 
 PRESETS = {
-    # k_n, k_t, gamma_n, gamma_t, mu, mu_w, dt  (physics.md table; mu_w = mu = 0.5 for the bench)
+    # k_n, k_t, gamma_n, gamma_t, mu, mu_w, dt  (docs/physics.md table; mu_w = mu = 0.5 for the bench)
     "landry": dict(kn=2e5, kt=2.0 / 7.0 * 2e5, gn=50.0, gt=0.0, mu=0.5, muw=0.5, dt=1e-4),
     "paper": dict(kn=4e5, kt=2.0 / 7.0 * 4e5, gn=100.0, gt=100.0, mu=0.5, muw=0.5, dt=1e-4),
 }
@@ -91,9 +91,9 @@ def write_data(path):
             fh.write("%d %.17g %.17g %.17g %.17g %.17g %.17g\n" % ((i,) + tuple(V[i]) + tuple(W[i])))
 
 
-# ---------------------------------------------------------------- physics.md, by hand
+# ---------------------------------------------------------------- docs/physics.md, by hand
 def silo_contact(n, delta, vrel_centres, w_sum_term, meff, kn, kt, gn, gt, mu, dt, nsteps):
-    """Force on bead i from physics.md after nsteps history increments (fixed geometry).
+    """Force on bead i from docs/physics.md after nsteps history increments (fixed geometry).
     vrel_centres = v_i - v_j (or - v_wall); w_sum_term = a_i w_i + a_j w_j (a_i w_i for walls)."""
     vij = vrel_centres - np.cross(w_sum_term, n)
     vn = np.dot(vij, n) * n
@@ -215,7 +215,7 @@ def main():
             Fe, Te = expected(p, nsteps)
             print("\npreset %s, %d steps of tangential history%s" % (
                 pname, nsteps, "  (Coulomb-capped)" if nsteps == 3000 else ""))
-            print("  %-13s %-44s %-44s %s" % ("contact", "F LAMMPS", "F physics.md", "rel.err F / T"))
+            print("  %-13s %-44s %-44s %s" % ("contact", "F LAMMPS", "F docs/physics.md", "rel.err F / T"))
             for i in sorted(Fe):
                 ef = np.linalg.norm(Fl[i] - Fe[i]) / max(np.linalg.norm(Fe[i]), 1e-300)
                 et = np.linalg.norm(Tl[i] - Te[i]) / max(np.linalg.norm(Te[i]), 1e-12)

@@ -1,4 +1,4 @@
-// Closed forms of physics.md (Continuum models); written with expm1 so that l >> h stays exact.
+// Closed forms of docs/physics.md (Continuum models); written with expm1 so that l >> h stays exact.
 #include "siloscope/continuum/closed_form.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Janssen and Vanel-Clement columns integrated by CVODE (physics.md, Continuum models):
+// Janssen and Vanel-Clement columns integrated by CVODE (docs/physics.md, Continuum models):
 //   d sigma_zz/dh = rho(h) g - c (sigma_zz - w),  c = 2 f mu_w k / R = 1 / l,
 //   sigma_zz(0) = sigma_top,
 // with c = 0 above the hydrostatic depth a (Vanel-Clement; a = 0 for Janssen) and w the weight of

@@ -1,4 +1,4 @@
-// The k models of physics.md (Continuum models), phi = atan(mu).
+// The k models of docs/physics.md (Continuum models), phi = atan(mu).
 #include "siloscope/continuum/k_models.hpp"
 
 #include <array>

@@ -174,7 +174,7 @@ void Protocol::pour_continuously(const ProgressCallback& progress) {
 }
 
 void Protocol::pour_in_settled_batches(const ProgressCallback& progress) {
-  // Batch filling (physics.md): pour a batch, let it fall clear and settle, record the floor load
+  // Batch filling (docs/physics.md): pour a batch, let it fall clear and settle, record the floor load
   // against the filling mass, pour the next. A batch may take its fall time plus settle.max_time.
   const double fall = std::sqrt(2.0 * scenario_.pour_z_top / std::max(scenario_.gravity, 1e-12));
   const std::int64_t batch_steps = steps_of(2.0 * fall + scenario_.settle_max_time);

@@ -26,7 +26,7 @@ struct Field {
 // The one list of scenario keys: file keys, --set keys and the /parameters output all use it.
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = {
-      {"preset", "", "contact preset: landry or paper (physics.md)", [](Scenario& s) -> Ref { return &s.preset; }},
+      {"preset", "", "contact preset: landry or paper (docs/physics.md)", [](Scenario& s) -> Ref { return &s.preset; }},
       {"seed", "", "random seed of the insertion", [](Scenario& s) -> Ref { return &s.seed; }},
       {"threads", "", "OpenMP threads (0: OpenMP default)", [](Scenario& s) -> Ref { return &s.threads; }},
       {"particles.count", "", "number of beads N", [](Scenario& s) -> Ref { return &s.particle_count; }},

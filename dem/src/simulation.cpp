@@ -251,7 +251,7 @@ void Simulation::compute_forces(double closing_kick) {
           }
           continue;
         }
-        // The wall is the contact partner j with infinite mass (physics.md, Walls).
+        // The wall is the contact partner j with infinite mass (docs/physics.md, Walls).
         ContactState c;
         c.normal = normal;
         c.overlap = a[i] - gap;

@@ -1,4 +1,4 @@
-// The CVODE path of JanssenModel / VanelClementModel against the closed forms of physics.md
+// The CVODE path of JanssenModel / VanelClementModel against the closed forms of docs/physics.md
 // (Continuum models), over ten screening lengths, with rtol 1e-11, atol 1e-14:
 //   Janssen        sigma = rho g l (1 - e^{-h/l}) + sigma_top e^{-h/l}
 //   Vanel-Clement  sigma = rho g h (h < a), rho g (a + l (1 - e^{-(h-a)/l})) below

@@ -1,4 +1,4 @@
-// k models against hand-computed values (physics.md, Continuum models), phi = atan(mu).
+// k models against hand-computed values (docs/physics.md, Continuum models), phi = atan(mu).
 #include "siloscope/continuum/k_models.hpp"
 
 #include <gtest/gtest.h>

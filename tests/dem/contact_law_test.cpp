@@ -94,7 +94,7 @@ TEST(ContactLaw, HistoryIsRotatedIntoTheTangentPlaneKeepingItsLength) {
 }
 
 TEST(ContactLaw, LinearContactTimeMatchesPhysicsMdScale) {
-  // physics.md: the linear spring-dashpot version of `landry` lasts about 5.0e-3 tau.
+  // docs/physics.md: the linear spring-dashpot version of `landry` lasts about 5.0e-3 tau.
   const ContactParameters landry{2e5, 2e5 * 2 / 7, 50, 0, 0.5};
   EXPECT_NEAR(linear_contact_time(landry, 0.5), 5.0e-3, 0.05e-3);
   const double e = std::exp(-0.5 * 50 * linear_contact_time(landry, 0.5));

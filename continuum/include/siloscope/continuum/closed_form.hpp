@@ -1,4 +1,4 @@
-// Closed forms of physics.md (Continuum models): the references the CVODE path is tested on.
+// Closed forms of docs/physics.md (Continuum models): the references the CVODE path is tested on.
 #pragma once
 
 namespace siloscope::continuum {

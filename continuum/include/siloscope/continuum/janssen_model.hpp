@@ -17,7 +17,7 @@ namespace siloscope::continuum {
 
 // How the hydrostatic zone of Vanel-Clement (depth a) couples to the Janssen column below it.
 enum class HydrostaticZone {
-  // Paper eq. 2 / physics.md: below a, d sigma/dh = rho g - (sigma - w_a) / l with w_a the zone's
+  // Paper eq. 2 / docs/physics.md: below a, d sigma/dh = rho g - (sigma - w_a) / l with w_a the zone's
   // weight g integral_0^a rho dh: only the stress added below a (and a top load) is screened.
   unscreened,
   // The Janssen equation restarted at a from sigma(a): the zone acts as a top load.

@@ -6,7 +6,7 @@
 
 namespace siloscope::continuum {
 
-// physics.md, Continuum models: phi = atan(mu) is the internal friction angle.
+// docs/physics.md, Continuum models: phi = atan(mu) is the internal friction angle.
 enum class KModel { constant, jaky, rankine_active, rankine_passive, walker };
 
 // "constant", "jaky", "rankine-active", "rankine-passive", "walker".

@@ -50,7 +50,7 @@ class ProfileModel {
   virtual std::vector<double> sigma_zz(std::span<const double> depths) const = 0;
   // Apparent mass (force on the floor / g, in m) of columns of filling masses m_fill (m).
   virtual std::vector<double> m_app(std::span<const double> m_fill) const = 0;
-  // The saturation mass M_sat of the model's apparent-mass form (physics.md).
+  // The saturation mass M_sat of the model's apparent-mass form (docs/physics.md).
   virtual double m_sat() const = 0;
 
  protected:

@@ -9,7 +9,7 @@
 
 namespace siloscope::dem {
 
-// M_app(M_fill) from a single profile (physics.md): at each slab boundary below the surface,
+// M_app(M_fill) from a single profile (docs/physics.md): at each slab boundary below the surface,
 // the mass above it against pi R^2 sigma_zz / g there (sigma_zz interpolated between slab
 // centres). Ordered from the surface down.
 struct ProfileMassCurve {

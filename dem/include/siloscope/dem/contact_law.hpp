@@ -1,4 +1,4 @@
-// The Hertzian history-dependent contact law of the paper (eqs. 3-5, physics.md): a stateless
+// The Hertzian history-dependent contact law of the paper (eqs. 3-5, docs/physics.md): a stateless
 // kernel of overlap, normal, relative velocity and tangential history.
 #pragma once
 
@@ -21,7 +21,7 @@ using Vec3 = Eigen::Vector3d;
 #endif
 
 // Material constants of one kind of contact (particle-particle, or particle-wall with that wall's
-// friction). Units: k in m g/d, gamma in 1/tau, all per physics.md.
+// friction). Units: k in m g/d, gamma in 1/tau, all per docs/physics.md.
 struct ContactParameters {
   double k_n = 2e5;
   double k_t = 2.0 / 7.0 * 2e5;
@@ -31,7 +31,7 @@ struct ContactParameters {
 };
 
 // Lever arm from a sphere's centre to the contact point, taken in the middle of the overlap, so
-// that the two arms of a pair add up to the centre distance. With the arm a_i of physics.md the
+// that the two arms of a pair add up to the centre distance. With the arm a_i of docs/physics.md the
 // pair's torques would not balance the moment of its forces: angular momentum would drift by
 // (delta/d) of the tangential impulse at every contact. The difference is O(delta/d) ~ 1e-3.
 inline double lever_arm(double radius, double overlap) { return radius - 0.5 * overlap; }
@@ -40,7 +40,7 @@ inline double lever_arm(double radius, double overlap) { return radius - 0.5 * o
 struct ContactState {
   double overlap = 0.0;       // delta > 0
   Vec3 normal{0, 0, 1};       // unit vector from j (or the wall) towards i
-  Vec3 relative_velocity{0, 0, 0};  // v_ij at the contact point, eq. of physics.md
+  Vec3 relative_velocity{0, 0, 0};  // v_ij at the contact point, eq. of docs/physics.md
   double hertz_diameter = 1.0;      // the d in sqrt(delta/d)
   double effective_mass = 0.5;      // m_i m_j / (m_i + m_j); m_i for a wall
 };
@@ -126,7 +126,7 @@ struct ContactForceLanes {
 };
 
 // Rotates the stored shear displacement into the plane normal to `normal`, keeping its length
-// (the contact frame turns with the pair; physics.md "kept in the current tangent plane"). A shear
+// (the contact frame turns with the pair; docs/physics.md "kept in the current tangent plane"). A shear
 // with no component in the plane (or none at all) becomes zero.
 template <class Real>
 SILOSCOPE_HOT_INLINE Triple<Real> rotate_into_tangent_plane(const Triple<Real>& shear,
@@ -170,10 +170,10 @@ SILOSCOPE_HOT_INLINE ContactForceLanes<Real> hertz_history_force(const ContactPa
   out.sliding = ft_sq > cap * cap;
   if (any_lane(out.sliding)) {
     // Coulomb: scale F_t onto the cone and reset the history so that spring and dashpot together
-    // give the capped force (Luding 2008; LAMMPS gran/*/history). physics.md asks for the spring
-    // alone to give it; with gamma_t > 0 that resets |Delta s_t| upwards whenever the dashpot
-    // dominates, creating elastic energy from nothing (the frictional-collision test gains 14% of
-    // the kinetic energy that way). The derivation wins: see README, "Contact law".
+    // give the capped force (Luding 2008; LAMMPS gran/*/history; docs/physics.md, Contact law).
+    // Letting the spring alone give it would, with gamma_t > 0, reset |Delta s_t| upwards whenever
+    // the dashpot dominates, creating elastic energy from nothing (the frictional-collision test
+    // gains 14% of the kinetic energy that way).
     const Real scale = cap / sqrt(choose(out.sliding, ft_sq, Real(1.0)));
     const Triple<Real> capped = scale * out.tangential_force;
     const Real spring = hertz * Real(p.k_t);
@@ -210,7 +210,7 @@ inline double hertz_normal_energy(const ContactParameters& p, double overlap, do
 }
 
 // Duration of a head-on collision for the *linear* spring-dashpot with the same k_n, gamma_n
-// (physics.md "checks on scales"): pi / sqrt(k_n/m_eff - (gamma_n/2)^2). Returns +inf when
+// (docs/physics.md "checks on scales"): pi / sqrt(k_n/m_eff - (gamma_n/2)^2). Returns +inf when
 // overdamped. The time step is judged against this.
 inline double linear_contact_time(const ContactParameters& p, double effective_mass) {
   const double omega_sq = p.k_n / effective_mass - 0.25 * p.gamma_n * p.gamma_n;

@@ -31,7 +31,7 @@ struct SlabProfiles {
 double sphere_fraction_below(double z, double zc, double a);
 
 // Each bead's stress (branch vectors to the contact points times contact forces, plus m v v) is
-// shared among the slabs in proportion to the part of its volume inside each (physics.md).
+// shared among the slabs in proportion to the part of its volume inside each (docs/physics.md).
 SlabProfiles measure_slabs(const Simulation& sim, const SlabGrid& grid);
 
 struct ContactStatistics {

@@ -17,7 +17,7 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// All values in the dimensionless units of physics.md: lengths in bead diameters d, masses in
+// All values in the dimensionless units of docs/physics.md: lengths in bead diameters d, masses in
 // bead masses m, time in tau = sqrt(d/g), stress in m g / d^2.
 struct Scenario {
   std::string preset = "landry";
