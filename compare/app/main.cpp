@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--radius", radius, "silo radius in the fixed length unit (default: the scenario's silo.radius)");
   app.add_option("--count", count,
                  "beads at d = 1; N(d) = count / d^3 keeps the fill (default: particles.count)");
-  app.add_option("--preset", preset, "contact preset: landry or paper (physics.md)");
+  app.add_option("--preset", preset, "contact preset: landry or paper (docs/physics.md)");
   app.add_option("--wall-velocity", wall_velocity, "velocity of the dragged wall, d/tau (motion.velocity)");
   app.add_flag("--before-motion", before_motion,
                "analyse the poured packings at the end of settle, before any wall motion");
@@ -112,6 +112,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--zone-min", analysis.verdict.zone_min_depth,
                  "verdict: a hydrostatic zone must reach this many d into the fit window")
+      ->capture_default_str();
+  app.add_option("--tolerance", analysis.verdict.tolerance,
+                 "verdict: Janssen holds when its RMS relative deviation's upper bound is within this")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 1.0));
+  app.add_option("--resamples", analysis.verdict.resamples,
+                 "verdict: bootstrap resamples of the seeds (>= 200)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{200}, std::size_t{100000}));
+  app.add_option("--bootstrap-seed", analysis.verdict.bootstrap_seed,
+                 "verdict: seed of the bootstrap's random numbers (same seed, same table)")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip the gnuplot figures");
   app.add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();

@@ -121,7 +121,7 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
       throw std::invalid_argument(path + ": slab grid, silo radius or mu_w differs from " +
                                   paths.at(0) + "; an ensemble holds seeds of one case only");
     const std::vector<std::size_t> samples = stage_samples(run, path, options.stage, options.average_time);
-    std::vector<double> sigma(slabs, 0.0), phi(slabs, 0.0);
+    std::vector<double> sigma(slabs, 0.0), phi(slabs, 0.0), rr(slabs, 0.0), tz(slabs, 0.0);
     double m_app = 0.0, m_fill = 0.0, wall_share = 0.0, pair_share = 0.0;
     const double w = 1.0 / static_cast<double>(samples.size());
     for (std::size_t j : samples) {
@@ -138,6 +138,8 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
         phi[k] += w * run.volume_fraction[j][k];
         e.sigma_rr[k] += w * run.sigma_rr_wall[j][k] / static_cast<double>(runs.size());
         e.tau_rz[k] += w * run.tau_rz_wall[j][k] / static_cast<double>(runs.size());
+        rr[k] += w * run.sigma_rr_wall[j][k];
+        tz[k] += w * run.tau_rz_wall[j][k];
         if (mobilisation && run.wall_mobilisation[j].size() == slabs &&
             std::isfinite(run.wall_mobilisation[j][k]))
           e.wall_mobilisation[k] += w * run.wall_mobilisation[j][k] / static_cast<double>(runs.size());
@@ -155,6 +157,9 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
       e.sigma_zz[k] += sigma[k] / static_cast<double>(runs.size());
       e.phi[k] += phi[k] / static_cast<double>(runs.size());
     }
+    e.sigma_zz_seeds.push_back(sigma);
+    e.sigma_rr_seeds.push_back(std::move(rr));
+    e.tau_rz_seeds.push_back(std::move(tz));
     sigma_seeds.push_back(std::move(sigma));
     m_app_seeds.push_back(m_app);
     e.m_fill += m_fill / static_cast<double>(runs.size());
@@ -222,6 +227,56 @@ Ensemble make_ensemble(const std::vector<dem::RunData>& runs, const std::vector<
     }
   e.balance_rms = count && mean > 0.0 ? std::sqrt(ss / count) / (mean / count) : 0.0;
   return e;
+}
+
+void reduce_seeds(Ensemble& e) {
+  const std::size_t n = e.sigma_zz_seeds.size();
+  if (n == 0) throw std::invalid_argument("reduce_seeds: no seed profile");
+  const std::size_t slabs = e.z.size();
+  if (e.z_surface_seeds.size() != n || e.sigma_rr_seeds.size() != n || e.tau_rz_seeds.size() != n)
+    throw std::invalid_argument("reduce_seeds: surfaces and wall profiles must be given per seed");
+  for (std::size_t r = 0; r < n; ++r)
+    if (e.sigma_zz_seeds[r].size() != slabs || e.sigma_rr_seeds[r].size() != slabs ||
+        e.tau_rz_seeds[r].size() != slabs)
+      throw std::invalid_argument("reduce_seeds: seed " + std::to_string(r) +
+                                  "'s profiles do not have one value per slab");
+  const double nd = static_cast<double>(n);
+  e.seeds = n;
+  e.sigma_zz.assign(slabs, 0.0);
+  e.sigma_zz_se.assign(slabs, 0.0);
+  e.sigma_rr.assign(slabs, 0.0);
+  e.tau_rz.assign(slabs, 0.0);
+  e.z_surface = 0.0;
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t k = 0; k < slabs; ++k) {
+      e.sigma_zz[k] += e.sigma_zz_seeds[r][k] / nd;
+      e.sigma_rr[k] += e.sigma_rr_seeds[r][k] / nd;
+      e.tau_rz[k] += e.tau_rz_seeds[r][k] / nd;
+    }
+    e.z_surface += e.z_surface_seeds[r] / nd;
+  }
+  if (n < 2) return;
+  for (std::size_t k = 0; k < slabs; ++k) {
+    double ss = 0.0;
+    for (std::size_t r = 0; r < n; ++r) ss += std::pow(e.sigma_zz_seeds[r][k] - e.sigma_zz[k], 2);
+    e.sigma_zz_se[k] = std::sqrt(ss / (nd - 1.0) / nd);
+  }
+}
+
+ProfileData Ensemble::profile_of(const std::vector<std::size_t>& picks) const {
+  if (picks.empty()) throw std::invalid_argument("profile_of: no seed picked");
+  const double n = static_cast<double>(picks.size());
+  double surface = 0.0;
+  for (std::size_t r : picks) surface += z_surface_seeds.at(r) / n;
+  ProfileData data;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    if (z_surface - z[k] < 0.0) continue;  // the slabs of profile()
+    double mean = 0.0;
+    for (std::size_t r : picks) mean += sigma_zz_seeds.at(r).at(k) / n;
+    data.depth.push_back(std::max(0.0, surface - z[k]));
+    data.sigma_zz.push_back(mean);
+  }
+  return data;
 }
 
 ProfileData Ensemble::profile() const {

@@ -40,14 +40,22 @@ struct PlotFiles {
 int verdict_code(const std::string& v) {
   if (v == "Janssen holds") return 0;
   if (v == "hydrostatic zone") return 1;
+  if (v == "undecided") return 3;
   return 2;
 }
 
 std::string point_title(const PointResult& p) {
   char r[32];
   std::snprintf(r, sizeof r, "%.3g", p.analysis.ensemble.radius);
-  return "mu_w = " + g(p.mu_w) + ", d = " + g(p.diameter) + ", R/d = " + r +
-         ": " + p.analysis.verdict;
+  const Interval& dev = p.analysis.assessment.deviation_rms;
+  char deviation[96];
+  if (dev.has_interval())
+    std::snprintf(deviation, sizeof deviation, " (RMS deviation %.1f%% [%.1f, %.1f])",
+                  100 * dev.value, 100 * dev.low, 100 * dev.high);
+  else
+    std::snprintf(deviation, sizeof deviation, " (RMS deviation %.1f%%, one seed)", 100 * dev.value);
+  return "mu_w = " + g(p.mu_w) + ", d = " + g(p.diameter) + ", R/d = " + r + ": " +
+         p.analysis.verdict + deviation;
 }
 
 // Shared look: colours for the models, stated once.
@@ -70,12 +78,16 @@ std::string profile_panel(PlotFiles& files, std::size_t i, const PointResult& p,
   std::snprintf(stem, sizeof stem, "case_%02zu", i);
   {
     std::ostringstream out;
-    out << "# h sigma_zz se in_window (fixed length unit; stress x d)\n";
+    // The seeds' standard errors (error bars) and the fit's weights (raised where they were
+    // floored) are written apart.
+    const ProfileData raw = c.ensemble.profile();
+    out << "# h sigma_zz se_over_seeds in_window fit_weight (fixed length unit; stress x d)\n";
     for (std::size_t k = 0; k < c.data.depth.size(); ++k) {
       const double h = c.data.depth[k];
       const bool in = h >= c.window.h_min && h <= c.window.h_max;
-      out << g(h * d) << " " << g(c.data.sigma_zz[k] * d) << " "
-          << g(c.data.sigma.empty() ? 0.0 : c.data.sigma[k] * d) << " " << in << "\n";
+      const double se = raw.sigma.size() == c.data.depth.size() ? raw.sigma[k] : 0.0;
+      out << g(h * d) << " " << g(c.data.sigma_zz[k] * d) << " " << g(se * d) << " " << in << " "
+          << g(c.data.sigma.empty() ? 0.0 : c.data.sigma[k] * d) << "\n";
     }
     files.write(std::string(stem) + "_data.dat", out.str());
   }
@@ -93,7 +105,7 @@ std::string profile_panel(PlotFiles& files, std::size_t i, const PointResult& p,
   }
   {
     std::ostringstream out;
-    out << "# h (data - janssen)/s (data - vanel_clement)/s; s = standard error, or |data| "
+    out << "# h (data - janssen)/s (data - vanel_clement)/s; s = the fit's weight, or |data| "
            "(relative) without one\n";
     for (std::size_t k = 0; k < c.janssen.depth.size(); ++k) {
       const double s = c.data.sigma.empty() ? std::abs(c.janssen.data[k]) : 0.0;
@@ -113,14 +125,27 @@ std::string profile_panel(PlotFiles& files, std::size_t i, const PointResult& p,
   double top = 0.0;
   for (std::size_t k = 0; k < c.data.sigma_zz.size(); ++k)
     top = std::max(top, (c.data.sigma_zz[k] + (c.data.sigma.empty() ? 0.0 : c.data.sigma[k])) * d);
-  gp << "set yrange [0:" << g(1.5 * top) << "]\n";
+  // Room above the data for the key in the top left, where the curves (0 at the surface) are not.
+  gp << "set yrange [0:" << g(1.6 * top) << "]\n";
+  gp << "set xrange [0:" << g(c.ensemble.z_surface * d) << "]\n";
   gp << (with_key ? "set key top left\n" : "unset key\n");
   gp << "set arrow 1 from " << g(c.window.h_min * d) << ", graph 0 to " << g(c.window.h_min * d)
      << ", graph 1 nohead lc rgb '#aaaaaa' dt 2\n";
   gp << "set arrow 2 from " << g(c.window.h_max * d) << ", graph 0 to " << g(c.window.h_max * d)
      << ", graph 1 nohead lc rgb '#aaaaaa' dt 2\n";
-  gp << "plot '" << s << "_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM (" << c.ensemble.seeds
-     << " seeds)', \\\n  '" << s << "_curves.dat' u 1:" << c.curves.size() + 2
+  const ProfileData raw = c.ensemble.profile();
+  bool inflated = false;
+  for (std::size_t k = 0; k < c.data.sigma.size() && k < raw.sigma.size(); ++k)
+    inflated = inflated || c.data.sigma[k] > 1.01 * raw.sigma[k];
+  const std::string seeds = std::to_string(c.ensemble.seeds);
+  gp << "plot '" << s << "_data.dat' u 1:2" << (c.ensemble.seeds >= 2 ? ":3 w yerrorbars" : " w p")
+     << " ls 1 t '" << (c.ensemble.seeds >= 2 ? "DEM mean +- standard error over " + seeds + " seeds"
+                                               : std::string("DEM, one seed (no error bar)"))
+     << "'";
+  if (inflated)
+    gp << ", \\\n  '" << s << "_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t "
+          "'fit weight (SE raised to a floor), shifted right'";
+  gp << ", \\\n  '" << s << "_curves.dat' u 1:" << c.curves.size() + 2
      << " w l ls 7 t 'hydrostatic rho g h'";
   const char* titles[] = {"Janssen fit", "Vanel-Clement fit"};
   for (std::size_t m = 0; m < c.curves.size(); ++m)
@@ -162,11 +187,14 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
     std::snprintf(stem, sizeof stem, "case_%02zu", i);
     const bool se = !rows[i].analysis.data.sigma.empty();
     std::ostringstream body;
-    body << "set multiplot layout 2,1\nset lmargin 10\nset size 1,0.68\nset origin 0,0.32\n"
-         << "set xlabel ''\nset ylabel 'sigma_zz (m g/d^2, fixed unit)'\n"
-         << profile_panel(files, i, rows[i], true)
-         << "set size 1,0.32\nset origin 0,0\nset title ''\nset xlabel 'depth h below the free surface'\n"
-         << "set ylabel '" << (se ? "(DEM - fit)/SE" : "(DEM - fit)/DEM") << "'\nset key top right\n"
+    // Both panels share margins and the x range (set in the profile panel, kept below).
+    body << "set multiplot layout 2,1\nset lmargin 12\nset rmargin 3\nset size 1,0.66\n"
+         << "set origin 0,0.34\nset xlabel 'depth h below the free surface (d)'\n"
+         << "set ylabel 'sigma_zz (m g/d^2)'\n" << profile_panel(files, i, rows[i], true)
+         << "set size 1,0.34\nset origin 0,0\nset title ''\n"
+         << "set xlabel 'depth h below the free surface (d)'\n"
+         << "set ylabel '" << (se ? "(DEM - fit) / fit weight" : "(DEM - fit) / DEM") << "'\n"
+         << "set key outside top center horizontal\n"
          << "plot '" << stem << "_resid.dat' u 1:2 w lp ls 2 pt 7 ps 0.6 t 'Janssen', '" << stem
          << "_resid.dat' u 1:3 w lp ls 3 pt 5 ps 0.6 t 'Vanel-Clement', 0 w l ls 7 notitle\n"
          << "unset multiplot\n";
@@ -179,7 +207,7 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
     const std::size_t lines = (rows.size() + cols - 1) / cols;
     std::ostringstream body;
     body << "set multiplot layout " << lines << "," << cols << "\n"
-         << "set xlabel 'h'\nset ylabel 'sigma_zz'\nset key top left font ',8'\n";
+         << "set xlabel 'depth h (d)'\nset ylabel 'sigma_zz (m g/d^2)'\nset key top left font ',8'\n";
     for (std::size_t i = 0; i < rows.size(); ++i) body << profile_panel(files, i, rows[i], i == 0);
     body << "unset multiplot\n";
     script("profiles", std::to_string(420 * cols) + "," + std::to_string(340 * lines), body.str());
@@ -188,18 +216,28 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
   // M_app(M_fill): the column's own curve, the fitted Janssen form and the floor measurement.
   {
     std::ostringstream body;
-    body << "set title 'apparent mass against filling mass: column profiles (dots), batch filling "
-            "(circles), floor (triangles), Janssen fits (lines)'\n"
-         << "set xlabel 'M_fill (mass of a d = 1 bead)'\nset ylabel 'M_app'\nset key top left font ',8'\n"
+    bool batches = false;
+    std::size_t seeds = 0;
+    for (const PointResult& r : rows) {
+      batches = batches || !r.analysis.ensemble.batch_m_fill.empty();
+      seeds = std::max(seeds, r.analysis.ensemble.seeds);
+    }
+    body << "set title 'apparent mass against filling mass: column profile (dots" +
+                std::string(seeds >= 2 ? " +- SE over seeds" : "") + ")" +
+                (batches ? ", batch filling (circles)" : "") +
+                ", floor load (triangles), Janssen fit (lines)'\n"
+         << "set xlabel 'filling mass M_fill (m, mass of a d = 1 bead)'\n"
+         << "set ylabel 'apparent mass M_app (m)'\nset key top left font ',8'\n"
          << "plot x w l ls 7 t 'hydrostatic M_app = M_fill'";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const CaseAnalysis& c = rows[i].analysis;
       const double d3 = std::pow(rows[i].diameter, 3);
       const ProfileData curve = c.ensemble.apparent_mass_curve();
       std::ostringstream out;
-      out << "# M_fill M_app (profile) ; fixed mass unit\n";
+      out << "# M_fill M_app M_app_se (profile; fixed mass unit)\n";
       for (std::size_t k = 0; k < curve.depth.size(); ++k)
-        out << g(curve.depth[k] * d3) << " " << g(curve.sigma_zz[k] * d3) << "\n";
+        out << g(curve.depth[k] * d3) << " " << g(curve.sigma_zz[k] * d3) << " "
+            << g(curve.sigma.empty() ? 0.0 : curve.sigma[k] * d3) << "\n";
       out << "\n\n# fitted Janssen M_app\n";
       for (std::size_t k = 0; k < c.curve_m_fill.size(); ++k)
         out << g(c.curve_m_fill[k] * d3) << " " << g(c.curve_m_app[k] * d3) << "\n";
@@ -215,10 +253,14 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
       std::snprintf(name, sizeof name, "mapp_%02zu.dat", i);
       files.write(name, out.str());
       const std::string t = "mu_w " + g(rows[i].mu_w) + ", d " + g(rows[i].diameter);
-      body << ", \\\n  '" << name << "' index 0 u 1:2 w p pt 7 ps 0.5 lc " << i + 1 << " t '" << t
+      body << ", \\\n  '" << name << "' index 0 u 1:2"
+           << (c.ensemble.seeds >= 2 ? ":3 w yerrorbars" : " w p") << " pt 7 ps 0.5 lc " << i + 1
+           << " t '" << t
            << "', '" << name << "' index 1 u 1:2 w l lw 1.5 lc " << i + 1 << " notitle, '" << name
-           << "' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc " << i + 1 << " notitle, '" << name
-           << "' index 3 u 1:2:3 w yerrorbars pt 6 ps 1.2 lc " << i + 1 << " notitle";
+           << "' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc " << i + 1 << " notitle";
+      if (batches)
+        body << ", '" << name << "' index 3 u 1:2:3 w yerrorbars pt 6 ps 1.2 lc " << i + 1
+             << " notitle";
     }
     body << "\n";
     script("mapp", "900,650", body.str());
@@ -266,7 +308,7 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
     };
     std::ostringstream body;
     body << "set multiplot layout 1,3\nset xlabel 'wall friction mu_w'\nset ylabel 'k'\n"
-         << "set title 'k = R/(2 mu_w l) from the Janssen fit'\nset key top right font ',8'\n"
+         << "set title 'k = R/(2 mu_w l) from the Janssen fit'\nset key below font ',8'\n"
          << "set yrange [0:*]\nset xrange [0:*]\nset offsets 0.05, 0.05, graph 0.6, 0\n"
          << "plot " << clauses("1:3:4", "w yerrorlines pt 7 lw 2", "fit") << ", \\\n  "
          << "'summary.dat' index 0 u 1:7 w lp ls 4 t 'Jaky', 'summary.dat' index 0 u 1:8 w lp ls 5 "
@@ -322,14 +364,48 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
     script("k_d", "1200,500", body.str());
   }
   {
+    // One d: the verdict with what decides it, Janssen's deviation and its interval against the
+    // tolerance, per mu_w. Several d: the (mu_w, d) map, each point labelled with its deviation.
+    std::ostringstream out;
+    out << "# mu_w d deviation_rms low high verdict_code (percent)\n";
+    for (const PointResult& r : rows) {
+      const Interval& dev = r.analysis.assessment.deviation_rms;
+      out << g(r.mu_w) << " " << g(r.diameter) << " " << g(100 * dev.value) << " "
+          << g(100 * (dev.has_interval() ? dev.low : dev.value)) << " "
+          << g(100 * (dev.has_interval() ? dev.high : dev.value)) << " "
+          << verdict_code(r.analysis.verdict) << "\n";
+    }
+    files.write("verdicts.dat", out.str());
+    const double tolerance = rows.empty() ? 0.05 : rows.front().analysis.assessment.tolerance;
+    const char* classes[][3] = {{"0", "#2ca02c", "Janssen holds"},
+                                {"1", "#1f77b4", "hydrostatic zone"},
+                                {"2", "#d62728", "breaks down"},
+                                {"3", "#7f7f7f", "undecided"}};
     std::ostringstream body;
-    body << "set title 'verdict per (mu_w, d)'\nset xlabel 'mu_w'\nset ylabel 'bead diameter d'\n"
-         << "set offsets 0.1, 0.1, 0.5, 0.5\nset key outside right\nunset grid\nset grid\n"
-         << "plot 'summary.dat' u 1:($13==0?$2:NaN) w p pt 7 ps 4 lc rgb '#2ca02c' t 'Janssen holds', \\\n"
-         << "  '' u 1:($13==1?$2:NaN) w p pt 5 ps 4 lc rgb '#1f77b4' t 'hydrostatic zone', \\\n"
-         << "  '' u 1:($13==2?$2:NaN) w p pt 9 ps 4 lc rgb '#d62728' t 'breaks down', \\\n"
-         << "  '' u 1:2:(sprintf('a=%.1f', $11)) w labels offset 0,-2.2 font ',8' notitle\n";
-    script("verdict_map", "800,500", body.str());
+    if (by_d.size() <= 1) {
+      body << "set title 'verdict per mu_w: RMS relative deviation of the Janssen fit, bars = "
+              "interval over seeds'\nset xlabel 'wall friction mu_w'\n"
+           << "set ylabel 'RMS relative deviation (%)'\n"
+           << "set offsets 0.08, 0.08, 0, 0\nset yrange [0:*]\nset key outside right\n"
+           << "plot " << g(100 * tolerance) << " w l lc rgb '#000000' dt 2 t 'tolerance "
+           << g(100 * tolerance) << "%'";
+      for (const auto& c : classes)
+        body << ", \\\n  'verdicts.dat' u 1:($6==" << c[0] << "?$3:NaN):4:5 w yerrorbars pt 7 "
+             << "ps 2 lw 2 lc rgb '" << c[1] << "' t '" << c[2] << "'";
+      body << "\n";
+    } else {
+      body << "set title 'verdict per (mu_w, d), labelled with the RMS deviation (%)'\n"
+           << "set xlabel 'wall friction mu_w'\nset ylabel 'bead diameter d (fixed unit)'\n"
+           << "set offsets 0.1, 0.1, 0.5, 0.5\nset key outside right\n"
+           << "plot ";
+      for (std::size_t k = 0; k < 4; ++k)
+        body << (k ? ", \\\n  " : "") << "'verdicts.dat' u 1:($6==" << classes[k][0]
+             << "?$2:NaN) w p pt 7 ps 4 lc rgb '" << classes[k][1] << "' t '" << classes[k][2]
+             << "'";
+      body << ", \\\n  'verdicts.dat' u 1:2:(sprintf('%.1f', $3)) w labels offset 0,-2.2 "
+              "font ',8' notitle\n";
+    }
+    script("verdict_map", "900,500", body.str());
   }
 
   if (!have_gnuplot) {

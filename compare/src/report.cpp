@@ -60,7 +60,11 @@ struct Row {
       m_app, m_app_err, m_fill, m_sat, m_sat_err, sigma_sat, sigma_sat_err, wall_share,
       wall_share_err, pair_share, pair_share_err, balance;
   bool sat_extrapolated = false;  // l beyond the fitted depth: sigma_sat is an extrapolation
-  std::string weights, verdict, reason;
+  std::string weights, verdict, leaning, reason;
+  // The assessment, lengths in the fixed unit.
+  double confidence, seeds_to_decide, resamples;
+  Interval dev, dev_max, vc_dev, zone_a, friction, k_ratio;
+  double lag1;
 };
 
 Row row_of(const PointResult& p) {
@@ -116,9 +120,39 @@ Row row_of(const PointResult& p) {
   r.pair_share_err = e.pair_coulomb_share_se;
   r.balance = e.balance_rms;
   r.weights = std::string(to_string(c.janssen.weights));
-  r.verdict = c.verdict;
-  r.reason = c.verdict_reason;
+  const Assessment& s = c.assessment;
+  r.verdict = s.verdict;
+  r.leaning = s.leaning;
+  r.reason = s.reason;
+  r.confidence = s.confidence;
+  r.seeds_to_decide = static_cast<double>(s.seeds_to_decide);
+  r.resamples = static_cast<double>(s.resamples);
+  r.dev = s.deviation_rms;
+  r.dev_max = s.deviation_max;
+  r.vc_dev = s.vc_deviation_rms;
+  r.zone_a = {s.zone_a.value * d, s.zone_a.low * d, s.zone_a.high * d};
+  r.friction = s.friction;
+  r.k_ratio = s.k_ratio;
+  r.lag1 = s.residual_lag1;
   return r;
+}
+
+std::string interval_text(const Interval& v, double scale, int decimals, const char* unit = "") {
+  std::string out = fixed(scale * v.value, decimals) + unit;
+  if (v.has_interval())
+    out += " [" + fixed(scale * v.low, decimals) + ", " + fixed(scale * v.high, decimals) + "]";
+  return out;
+}
+
+std::string verdict_text(const Row& r) {
+  return r.verdict == "undecided" && !r.leaning.empty() ? r.verdict + " (leans " + r.leaning + ")"
+                                                        : r.verdict;
+}
+
+std::string csv_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
@@ -144,19 +178,34 @@ std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
                 "-seed ensemble, raised to at least " + general(100 * x.se_floor_fraction) +
                 "% of sigma_zz" + (seeds < 5 ? " and to the profile's median relative error times sigma_zz (< 5 seeds)" : "")
           : "weights: residual-scaled (one seed: chi2/dof is in (m g/d^2)^2, not a chi-square)");
-  lines.push_back("verdict: a model fits if " +
-                  (stderr_weights ? "chi2/dof <= " + general(x.rule.chi2_max)
-                                  : "RMS relative deviation <= " + general(100 * x.rule.rms_max) + "%") +
-                  "; 'hydrostatic zone' if Vanel-Clement fits, its zone a reaches >= " +
-                  general(x.rule.zone_min_depth) + " d into the window, and it lowers AIC by more than " +
-                  general(x.rule.delta_aic) + " (or only it fits); else 'Janssen holds' if Janssen fits; "
-                  "else 'breaks down'");
+  const std::size_t resamples = rows.empty() ? 0 : rows.front().analysis.assessment.resamples;
+  lines.push_back(
+      "verdict (docs/physics.md): RMS relative deviation of the Janssen fit over the window, " +
+      (seeds >= 2 ? "bias-corrected for the seeds' noise, with a " + general(100 * x.rule.confidence) +
+                        "% interval from " + std::to_string(resamples) +
+                        " bootstrap resamples of the seeds (seed " +
+                        std::to_string(x.rule.bootstrap_seed) + ")"
+                  : std::string("one seed: no interval")) +
+      ", against the tolerance " + general(100 * x.rule.tolerance) + "% (--tolerance): " +
+      (seeds >= 2 ? "'Janssen holds' if the upper bound is within it, 'breaks down' if the lower "
+                    "bound is beyond it, else 'undecided'"
+                  : "'Janssen holds' at <= " + general(100 * x.rule.tolerance / x.rule.one_seed_factor) +
+                        "%, 'breaks down' at >= " +
+                        general(100 * x.rule.tolerance * x.rule.one_seed_factor) +
+                        "%, else 'undecided'") +
+      "; 'hydrostatic zone' if the lower bound of Vanel-Clement's a reaches " +
+      general(x.rule.zone_min_depth) +
+      " d into the window (--zone-min) and its deviation is within the tolerance; confidence = "
+      "share of resamples giving the same verdict (for 'undecided': the share of its leaning); "
+      "chi2/dof and dAIC are reported, not decisive");
   lines.push_back("units: d is the bead diameter in the fixed length unit; a in that unit; "
                   "k = R/(2 mu_w l); k meas = median sigma_rr/sigma_zz at the wall; f wall = median "
                   "|tau_rz|/(mu_w sigma_rr) at the wall (Janssen: 1; fitted k ~ f k meas); "
                   "M in units of the d = 1 bead mass; sigma_sat = rho g l (m g/d^2 of the d = 1 bead), from "
                   "the apparent-mass fit ('(l > column)': not saturated, l beyond the fitted depth); Coulomb wall/pair = share of cylinder / particle-particle "
-                  "contacts with |F_t| >= (1 - 1e-3) mu |F_n|; errors are standard errors over seeds");
+                  "contacts with |F_t| >= (1 - 1e-3) mu |F_n|; errors are standard errors over seeds; [low, high] are bootstrap intervals; r1 = lag-1 "
+                  "autocorrelation of Janssen's normalised residuals (structured above -1/n + "
+                  "1.645/sqrt(n))");
   return lines;
 }
 
@@ -188,24 +237,34 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
   std::ostringstream out;
   if (format == Format::markdown) {
     for (const std::string& l : lines) out << "> " << l << "\n";
-    out << "\n| mu_w | d | R/d | seeds | l/R | k | a | chi2/dof J | chi2/dof VC | dAIC | RMS J | "
-           "k Jaky | k Rankine | k Walker | k meas | f wall | M_app/M_fill | sigma_sat | Coulomb wall | "
-           "Coulomb pair | verdict |\n"
-           "|---:|---:|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---|\n";
+    out << "\n| mu_w | d | seeds | verdict | confidence | RMS deviation | max deviation | f wall | "
+           "k_fit/k_meas | a (d) | r1 | chi2/dof J | dAIC | reason |\n"
+           "|---:|---:|---:|---|---:|---|---|---|---|---|---:|---:|---:|---|\n";
+    for (const Row& r : rows)
+      out << "| " << general(r.mu_w) << " | " << general(r.d) << " | " << r.seeds << " | "
+          << verdict_text(r) << " | "
+          << (std::isfinite(r.confidence) ? fixed(100 * r.confidence, 0) + "%" : std::string("n/a"))
+          << " | " << interval_text(r.dev, 100, 1, "%") << " | "
+          << interval_text(r.dev_max, 100, 1, "%") << " | " << interval_text(r.friction, 1, 2)
+          << " | " << interval_text(r.k_ratio, 1, 2) << " | " << interval_text(r.zone_a, 1, 1)
+          << " | " << fixed(r.lag1, 2) << " | " << general(r.chi2_j) << " | "
+          << fixed(r.delta_aic, 1) << " | " << r.reason << " |\n";
+    out << "\n| mu_w | d | R/d | l/R | k | a | chi2/dof VC | RMS VC | k Jaky | k Rankine | k Walker "
+           "| k meas | M_app/M_fill | sigma_sat | Coulomb wall | Coulomb pair |\n"
+           "|---:|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---|\n";
     for (const Row& r : rows)
       out << "| " << general(r.mu_w) << " | " << general(r.d) << " | " << general(r.r_over_d)
-          << " | " << r.seeds << " | " << with_error(r.l_over_r, r.l_over_r_err, 2) << " | "
+          << " | " << with_error(r.l_over_r, r.l_over_r_err, 2) << " | "
           << with_error(r.k, r.k_err, 2) << " | " << with_error(r.a, r.a_err, 1) << " | "
-          << general(r.chi2_j) << " | " << general(r.chi2_vc) << " | " << fixed(r.delta_aic, 1)
-          << " | " << fixed(100 * r.rms_j, 1) << "% | " << fixed(r.k_jaky, 2) << " | "
-          << fixed(r.k_rankine, 2) << " | " << (std::isnan(r.k_walker) ? "n/a" : fixed(r.k_walker, 2))
-          << " | " << fixed(r.k_meas, 2) << " | " << fixed(r.friction_ratio, 2) << " | "
+          << general(r.chi2_vc) << " | " << interval_text(r.vc_dev, 100, 1, "%") << " | "
+          << fixed(r.k_jaky, 2) << " | " << fixed(r.k_rankine, 2) << " | "
+          << (std::isnan(r.k_walker) ? "n/a" : fixed(r.k_walker, 2)) << " | "
+          << fixed(r.k_meas, 2) << " | "
           << with_error(r.m_app / r.m_fill, r.m_app_err / r.m_fill, 3) << " | "
           << (r.sat_extrapolated ? std::string("(l > column)")
                                  : with_error(r.sigma_sat, r.sigma_sat_err, 2))
-          << " | "
-          << with_error(r.wall_share, r.wall_share_err, 3) << " | "
-          << with_error(r.pair_share, r.pair_share_err, 4) << " | " << r.verdict << " |\n";
+          << " | " << with_error(r.wall_share, r.wall_share_err, 3) << " | "
+          << with_error(r.pair_share, r.pair_share_err, 4) << " |\n";
     return out.str();
   }
   if (format == Format::csv) {
@@ -214,7 +273,11 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
            "chi2dof_vc,delta_aic,rms_janssen,rms_vc,max_rel_janssen,k_jaky,k_rankine_active,"
            "k_walker,k_measured,wall_mobilisation,wall_friction_ratio,m_app,m_app_err,m_fill,m_sat,m_sat_err,"
            "sigma_sat,sigma_sat_err,wall_coulomb_share,wall_coulomb_share_err,pair_coulomb_share,"
-           "pair_coulomb_share_err,balance_rms,weights,verdict\n";
+           "pair_coulomb_share_err,balance_rms,weights,verdict,verdict_confidence,deviation_rms,"
+           "deviation_rms_low,deviation_rms_high,deviation_max,deviation_max_low,"
+           "deviation_max_high,vc_deviation_rms,vc_deviation_rms_low,vc_deviation_rms_high,"
+           "zone_a,zone_a_low,zone_a_high,wall_friction_low,wall_friction_high,k_ratio,"
+           "k_ratio_low,k_ratio_high,residual_lag1,seeds_to_decide,resamples,leaning,reason\n";
     for (const Row& r : rows) {
       for (double v : {r.mu_w, r.d, r.r_over_d, r.seeds, r.l_over_r, r.l_over_r_err, r.k, r.k_err,
                        r.a, r.a_err, r.chi2_j, r.chi2_vc, r.delta_aic, r.rms_j, r.rms_vc, r.max_j,
@@ -223,7 +286,14 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
                        r.m_app_err, r.m_fill, r.m_sat, r.m_sat_err, r.sigma_sat, r.sigma_sat_err,
                        r.wall_share, r.wall_share_err, r.pair_share, r.pair_share_err, r.balance})
         out << general(v, 6) << ",";
-      out << r.weights << "," << r.verdict << "\n";
+      out << r.weights << "," << r.verdict;
+      for (double v : {r.confidence, r.dev.value, r.dev.low, r.dev.high, r.dev_max.value,
+                       r.dev_max.low, r.dev_max.high, r.vc_dev.value, r.vc_dev.low, r.vc_dev.high,
+                       r.zone_a.value, r.zone_a.low, r.zone_a.high, r.friction.low,
+                       r.friction.high, r.k_ratio.value, r.k_ratio.low, r.k_ratio.high, r.lag1,
+                       r.seeds_to_decide, r.resamples})
+        out << "," << general(v, 6);
+      out << "," << r.leaning << "," << csv_string(r.reason) << "\n";
     }
     return out.str();
   }
@@ -245,7 +315,17 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
         {"m_sat_err", r.m_sat_err}, {"sigma_sat", r.sigma_sat}, {"sigma_sat_err", r.sigma_sat_err},
         {"wall_coulomb_share", r.wall_share}, {"wall_coulomb_share_err", r.wall_share_err},
         {"pair_coulomb_share", r.pair_share}, {"pair_coulomb_share_err", r.pair_share_err},
-        {"balance_rms", r.balance}};
+        {"balance_rms", r.balance}, {"verdict_confidence", r.confidence},
+        {"deviation_rms", r.dev.value}, {"deviation_rms_low", r.dev.low},
+        {"deviation_rms_high", r.dev.high}, {"deviation_max", r.dev_max.value},
+        {"deviation_max_low", r.dev_max.low}, {"deviation_max_high", r.dev_max.high},
+        {"vc_deviation_rms", r.vc_dev.value}, {"vc_deviation_rms_low", r.vc_dev.low},
+        {"vc_deviation_rms_high", r.vc_dev.high}, {"zone_a", r.zone_a.value},
+        {"zone_a_low", r.zone_a.low}, {"zone_a_high", r.zone_a.high},
+        {"wall_friction_low", r.friction.low}, {"wall_friction_high", r.friction.high},
+        {"k_ratio", r.k_ratio.value}, {"k_ratio_low", r.k_ratio.low},
+        {"k_ratio_high", r.k_ratio.high}, {"residual_lag1", r.lag1},
+        {"seeds_to_decide", r.seeds_to_decide}, {"resamples", r.resamples}};
     for (const auto& [name, value] : fields) out << "\"" << name << "\": " << json_number(value) << ", ";
     const CaseAnalysis& c = p.analysis;
     out << "\"janssen_status\": " << json_string(c.janssen.status)
@@ -258,6 +338,7 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
         << ", \"bic_vc\": " << json_number(c.vanel_clement.goodness.bic)
         << ", \"m_sat_source\": " << json_string(c.apparent_mass_source)
         << ", \"weights\": " << json_string(r.weights) << ", \"verdict\": " << json_string(r.verdict)
+        << ", \"leaning\": " << json_string(r.leaning)
         << ", \"reason\": " << json_string(r.reason) << ", \"cases\": [";
     for (std::size_t k = 0; k < p.case_keys.size(); ++k)
       out << (k ? ", " : "") << json_string(p.case_keys[k]);
@@ -288,6 +369,7 @@ void write_summary(const std::filesystem::path& path, const std::vector<PointRes
       f.make_group(g);
       f.attribute(g, "verdict", r.verdict);
       f.attribute(g, "verdict_reason", r.reason);
+      f.attribute(g, "leaning", r.leaning.empty() ? std::string("-") : r.leaning);
       f.attribute(g, "weights", r.weights);
       f.attribute(g, "cases", p.case_keys.empty() ? std::vector<std::string>{""} : p.case_keys);
       f.attribute(g, "sources", c.ensemble.sources);
@@ -304,7 +386,17 @@ void write_summary(const std::filesystem::path& path, const std::vector<PointRes
           {"pair_coulomb_share", r.pair_share}, {"pair_coulomb_share_err", r.pair_share_err},
           {"balance_rms", r.balance}, {"z_surface", c.ensemble.z_surface * p.diameter},
           {"phi_bulk", c.ensemble.phi_bulk}, {"h_min", c.window.h_min * p.diameter},
-          {"h_max", c.window.h_max * p.diameter}};
+          {"h_max", c.window.h_max * p.diameter}, {"verdict_confidence", r.confidence},
+          {"deviation_rms", r.dev.value}, {"deviation_rms_low", r.dev.low},
+          {"deviation_rms_high", r.dev.high}, {"deviation_max", r.dev_max.value},
+          {"deviation_max_low", r.dev_max.low}, {"deviation_max_high", r.dev_max.high},
+          {"vc_deviation_rms", r.vc_dev.value}, {"vc_deviation_rms_low", r.vc_dev.low},
+          {"vc_deviation_rms_high", r.vc_dev.high}, {"zone_a", r.zone_a.value},
+          {"zone_a_low", r.zone_a.low}, {"zone_a_high", r.zone_a.high},
+          {"wall_friction_low", r.friction.low}, {"wall_friction_high", r.friction.high},
+          {"k_ratio", r.k_ratio.value}, {"k_ratio_low", r.k_ratio.low},
+          {"k_ratio_high", r.k_ratio.high}, {"residual_lag1", r.lag1},
+          {"seeds_to_decide", r.seeds_to_decide}, {"resamples", r.resamples}};
       for (const auto& [key, value] : attrs) f.attribute(g, key, value);
       // Profiles in the fixed unit: h x d, stress x d.
       auto scaled = [](std::vector<double> v, double s) {

@@ -60,4 +60,51 @@ GoodnessOfFit goodness_of_fit(std::span<const double> data, std::span<const doub
   return g;
 }
 
+double lag1_autocorrelation(std::span<const double> x) {
+  const std::size_t n = x.size();
+  if (n < 3) return std::numeric_limits<double>::quiet_NaN();
+  double mean = 0.0;
+  for (double v : x) mean += v / static_cast<double>(n);
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    den += (x[i] - mean) * (x[i] - mean);
+    if (i + 1 < n) num += (x[i] - mean) * (x[i + 1] - mean);
+  }
+  return den > 0.0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+}
+
+double lag1_threshold(std::size_t n) {
+  const double nd = static_cast<double>(std::max<std::size_t>(n, 1));
+  return -1.0 / nd + 1.645 / std::sqrt(nd);
+}
+
+BootstrapInterval bootstrap_interval(double observed, std::span<const double> resampled,
+                                     std::size_t n, double confidence, bool bias_correct) {
+  if (n < 2) throw std::invalid_argument("bootstrap_interval needs at least 2 seeds");
+  if (resampled.empty()) throw std::invalid_argument("bootstrap_interval: no resample");
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw std::invalid_argument("bootstrap_interval: confidence must be in (0, 1)");
+  const double nd = static_cast<double>(n);
+  const double s = std::sqrt(nd / (nd - 1.0));
+  double mean = 0.0;
+  for (double v : resampled) mean += v / static_cast<double>(resampled.size());
+  const double corrected = bias_correct ? observed - s * s * (mean - observed) : observed;
+  BootstrapInterval out;
+  out.plausible.reserve(resampled.size());
+  for (double v : resampled) out.plausible.push_back(corrected - s * (v - mean));
+  std::vector<double> sorted = out.plausible;
+  std::sort(sorted.begin(), sorted.end());
+  // Quantile by linear interpolation between order statistics (type 7).
+  auto quantile = [&](double q) {
+    const double position = q * static_cast<double>(sorted.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(std::floor(position));
+    const std::size_t j = std::min(i + 1, sorted.size() - 1);
+    return sorted[i] + (position - static_cast<double>(i)) * (sorted[j] - sorted[i]);
+  };
+  out.interval.value = corrected;
+  out.interval.low = quantile(0.5 * (1.0 - confidence));
+  out.interval.high = quantile(0.5 * (1.0 + confidence));
+  return out;
+}
+
 }  // namespace siloscope::compare

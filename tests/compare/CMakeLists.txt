@@ -1,5 +1,6 @@
 # compare_tests: fit recovery on closed-form profiles, uncertainty coverage, statistics, bad input;
-# range parsing, the case cache (fake dem), and a tiny real sweep (2 x 100-bead dem runs).
+# range parsing, the case cache (fake dem), a tiny real sweep (2 x 100-bead dem runs), and the
+# verdict on synthetic seed ensembles with known answers.
 add_executable(compare_tests
   bound_transform_test.cpp
   cache_test.cpp
@@ -7,6 +8,7 @@ add_executable(compare_tests
   fit_test.cpp
   range_test.cpp
   statistics_test.cpp
+  verdict_test.cpp
   sweep_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE Siloscope::compare GTest::gtest_main)

@@ -2,6 +2,8 @@
 // models scored as predictions, the apparent-mass curve fitted, and the verdict.
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,15 +21,47 @@ struct WindowOptions {
   double exclude_bottom = 1.0;
 };
 
-// The verdict rule (compare/README.md). A model "fits" when chi2/dof <= chi2_max with the
-// ensemble's standard errors as weights, or, with residual-scaled weights (one seed, where chi2
-// has no absolute scale), when its RMS relative deviation <= rms_max.
+// The verdict rule (docs/physics.md, Verdict). The effect size decides: the Janssen fit's RMS
+// relative deviation over the window, with an interval from a bootstrap over seeds, against
+// `tolerance`. chi2/dof and AIC are reported and named in the reason, never decisive alone.
 struct VerdictRule {
+  double tolerance = 0.05;  // largest RMS relative deviation at which Janssen "holds"
+  // A hydrostatic zone is seen when the lower bound of a reaches this many bead diameters below
+  // the top of the window and Vanel-Clement's deviation is within the tolerance.
+  double zone_min_depth = 1.0;
+  std::size_t resamples = 250;       // bootstrap resamples over seeds (>= 200 in the CLI)
+  std::uint64_t bootstrap_seed = 1;  // GSL mt19937 seed: the same table every time
+  double confidence = 0.90;          // two-sided interval: each bound one-sided 95 %
+  // One seed, no interval: holds at RMS <= tolerance / one_seed_factor, breaks down at RMS >=
+  // tolerance * one_seed_factor, else undecided.
+  double one_seed_factor = 3.0;
+  // Reported, not decisive: a chi2/dof above chi2_max is named in the reason (the misfit exceeds
+  // the seeds' errors); rms_max is unused (the tolerance took its place); a Vanel-Clement AIC
+  // gain above delta_aic is named in the reason.
   double chi2_max = 3.0;
   double rms_max = 0.05;
-  double delta_aic = 10.0;  // Vanel-Clement must lower AIC by more than this to win
-  // ... and its zone must reach this many bead diameters below the top of the window.
-  double zone_min_depth = 1.0;
+  double delta_aic = 10.0;
+};
+
+// The verdict and what it rests on (docs/physics.md, Verdict). Deviations are fractions (0.05 =
+// 5 %), a in own length units, f and the k ratio dimensionless.
+struct Assessment {
+  std::string verdict;       // "Janssen holds", "hydrostatic zone", "breaks down", "undecided"
+  std::string leaning;       // for "undecided": the verdict most resamples give
+  double confidence = std::numeric_limits<double>::quiet_NaN();  // share of resamples agreeing
+  std::size_t resamples = 0;        // resamples used (0 with one seed)
+  std::size_t failed_resamples = 0; // resamples whose refit failed (left out)
+  std::size_t seeds_to_decide = 0;  // for "undecided" with >= 2 seeds: seeds likely to decide
+  Interval deviation_rms;    // Janssen, bias-corrected for the seeds' noise (>= 2 seeds)
+  Interval deviation_max;    // Janssen's largest |relative deviation|, percentile interval
+  Interval vc_deviation_rms; // Vanel-Clement, as deviation_rms
+  Interval zone_a;           // Vanel-Clement's a
+  Interval friction;         // f = median |tau_rz| / (mu_w sigma_rr) at the wall
+  Interval k_ratio;          // k_fit / k_meas
+  double residual_lag1 = std::numeric_limits<double>::quiet_NaN();  // Janssen's, normalised
+  bool residuals_structured = false;
+  std::string reason;        // the mechanism, in words
+  double tolerance = 0.05;   // the rule's, for figures
 };
 
 struct AnalysisOptions {
@@ -72,9 +106,9 @@ struct CaseAnalysis {
   // Janssen's wall term (f = 1 is his assumption). The momentum balance makes the fitted
   // k = R/(2 mu_w l) close to f k_measured.
   double wall_friction_ratio = 0.0;
-  bool janssen_fits = false, vanel_clement_fits = false;
-  std::string verdict;         // "Janssen holds", "hydrostatic zone", "breaks down"
-  std::string verdict_reason;  // the numbers that decided it
+  Assessment assessment;
+  std::string verdict;         // assessment.verdict
+  std::string verdict_reason;  // assessment.reason
   // Model curves on a fine depth grid from the surface to the floor (own units), for plots:
   // curve_names[i] ("janssen", "vanel-clement", then the defined predictions) at curve_h.
   std::vector<double> curve_h;

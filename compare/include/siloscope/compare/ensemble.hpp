@@ -33,6 +33,9 @@ struct Ensemble {
   // files without it).
   std::vector<double> wall_mobilisation;
   std::vector<double> z_surface_seeds;          // per seed
+  // Each seed's own profiles (seeds x slabs), for the bootstrap over seeds (docs/physics.md,
+  // Verdict): the means above are their averages.
+  std::vector<std::vector<double>> sigma_zz_seeds, sigma_rr_seeds, tau_rz_seeds;
   double z_surface = 0.0;                       // mean over seeds
   double phi_bulk = 0.0;                        // median phi of the filled slabs, floor excluded
   double rho = 0.0;                             // phi_bulk * bead mass / (pi d^3 / 6)
@@ -52,11 +55,20 @@ struct Ensemble {
   // sigma for one seed).
   ProfileData profile() const;
   // The apparent-mass curve from the column's own profile: M_fill(h) = pi R^2 integral_0^h rho,
-  // M_app(h) = pi R^2 sigma_zz(h) (physics.md), as ProfileData {M_fill, M_app, se}.
+  // M_app(h) = pi R^2 sigma_zz(h) (docs/physics.md), as ProfileData {M_fill, M_app, se}.
   ProfileData apparent_mass_curve() const;
   // M_fill(h) at the given depths (for converting a depth window).
   double filling_mass_at(double h) const;
+  // The mean profile of the picked seeds (repeats allowed: a bootstrap resample) on the slabs
+  // of profile(), at depths below the picks' mean free surface; no standard errors.
+  ProfileData profile_of(const std::vector<std::size_t>& picks) const;
 };
+
+// Sets the means (sigma_zz, sigma_rr, tau_rz, z_surface) and sigma_zz_se from the per-seed
+// profiles and surfaces, and seeds from their count: for ensembles built from other sources
+// than run files (synthetic known-answer ensembles). Throws std::invalid_argument for no seed or
+// profiles of unequal length.
+void reduce_seeds(Ensemble& ensemble);
 
 // Surface height of one phi(z) profile (see EnsembleOptions::surface_fraction) and its bulk phi.
 struct Surface {

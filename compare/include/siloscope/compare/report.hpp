@@ -16,7 +16,7 @@ std::string_view extension(Format format);   // "md", "csv", "json"
 
 // One row of the table: a sweep point and its analysis. Lengths and stresses of the analysis are
 // in the case's own units; the table reports them in the fixed length unit (x diameter), stress
-// x diameter, mass x diameter^3 (physics.md Units, similarity scaling).
+// x diameter, mass x diameter^3 (docs/physics.md, Units).
 struct PointResult {
   double mu_w = 0.0;
   double diameter = 1.0;

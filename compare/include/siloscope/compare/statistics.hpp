@@ -2,8 +2,10 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace siloscope::compare {
 
@@ -39,5 +41,37 @@ struct GoodnessOfFit {
 // Throws std::invalid_argument for mismatched lengths or n = 0.
 GoodnessOfFit goodness_of_fit(std::span<const double> data, std::span<const double> model,
                               std::span<const double> sigma, std::size_t free_parameters);
+
+// Lag-1 autocorrelation of a residual sequence in depth order, r1 = sum (x_i - m)(x_{i+1} - m) /
+// sum (x_i - m)^2 (m the mean): near 0 (about -1/n) for independent residuals, towards 1 when the
+// model misses the profile's shape. NaN for fewer than 3 values or no scatter.
+double lag1_autocorrelation(std::span<const double> residuals);
+
+// Above this r1 the residuals count as structured: the one-sided 5 % point of r1 for n
+// independent residuals, -1/n + 1.645 / sqrt(n).
+double lag1_threshold(std::size_t n);
+
+// A point estimate with an interval: value (NaN when unknown), low and high (NaN without an
+// interval, e.g. from one seed).
+struct Interval {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double low = std::numeric_limits<double>::quiet_NaN();
+  double high = std::numeric_limits<double>::quiet_NaN();
+  bool has_interval() const { return low == low && high == high; }
+};
+
+// The bootstrap over seeds turned into an interval (docs/physics.md, Verdict). observed: the
+// estimate from all n seeds; resampled: the same estimate from each resample. The spread of the
+// resamples is widened by s = sqrt(n / (n - 1)) (a bootstrap over n seeds underestimates the
+// variance by (n - 1) / n); with bias_correct the estimate is moved by s^2 (mean - observed),
+// the bias the resamples show. plausible[b] = corrected - s (resampled[b] - mean) are the values
+// the truth may have (the basic bootstrap's reflection); the interval is their
+// (1 -/+ confidence) / 2 quantiles. Throws std::invalid_argument for n < 2 or no resample.
+struct BootstrapInterval {
+  Interval interval;
+  std::vector<double> plausible;
+};
+BootstrapInterval bootstrap_interval(double observed, std::span<const double> resampled,
+                                     std::size_t n, double confidence, bool bias_correct);
 
 }  // namespace siloscope::compare

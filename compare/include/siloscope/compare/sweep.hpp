@@ -1,5 +1,5 @@
 // A sweep: the grid (mu_w x bead diameter x seed) turned into DEM cases, in the similarity units
-// of physics.md, optionally all started from one shared poured packing per (d, seed).
+// of docs/physics.md, optionally all started from one shared poured packing per (d, seed).
 #pragma once
 
 #include <cstdint>
@@ -12,7 +12,7 @@
 
 namespace siloscope::compare {
 
-// How beads of different diameter d (at fixed silo radius) are made, physics.md Units:
+// How beads of different diameter d (at fixed silo radius) are made, docs/physics.md Units:
 // similarity: every size uses the same contact parameters in its own units (k_n in m g/d of that
 //   bead, ...), so only R/d changes;
 // fixed_material: one material for all sizes: Hertz with the same Young's modulus gives
