@@ -126,8 +126,10 @@ TEST_F(Cache, FailedRunNamesTheCaseAndItsLog) {
 
 TEST_F(Cache, SharedPackingIsRunOncePerSeed) {
   {
+    // The key is dem's (scenario.cpp): a lookup that failed would make every sweep pour its own.
     const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
-    if (!cache.dem_has_key("initial.packing")) GTEST_SKIP() << "dem has no initial.packing yet";
+    ASSERT_TRUE(cache.dem_has_key("initial.packing"));
+    EXPECT_FALSE(cache.dem_has_key("initial.no_such_key"));
   }
   options_.packing = sc::PackingMode::shared;
   EXPECT_EQ(sweep(), 2u + 4u);  // two packings, then 2 mu_w x 2 seeds
@@ -189,7 +191,7 @@ TEST_F(Cache, BeadSizesScaleRadiusCountAndStiffness) {
 
 TEST_F(Cache, BeforeMotionCaseAtThePackingFrictionIsThePacking) {
   const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
-  if (!cache.dem_has_key("initial.packing")) GTEST_SKIP() << "dem has no initial.packing yet";
+  ASSERT_TRUE(cache.dem_has_key("initial.packing"));
   options_.mu_w = {0.5};  // the base scenario's mu_cylinder, at which packings are poured
   options_.packing = sc::PackingMode::shared;
   ASSERT_EQ(sweep(), 2u + 2u);

@@ -69,7 +69,26 @@ TEST_F(TinySweep, EnsembleFitsAndOutputs) {
   EXPECT_NEAR(c.ensemble.z_surface, 100 * M_PI / 6 / (c.ensemble.phi_bulk * M_PI * 4), 1.5);
   EXPECT_EQ(c.janssen.weights, sc::Weights::stderr_given);
   EXPECT_TRUE(std::isfinite(c.l));
-  EXPECT_FALSE(c.verdict.empty());
+  // The verdict follows the rule from the interval it reports (docs/physics.md, Verdict).
+  const sc::Assessment& s = c.assessment;
+  ASSERT_TRUE(s.deviation_rms.has_interval());
+  EXPECT_LE(s.deviation_rms.low, s.deviation_rms.high);
+  EXPECT_EQ(s.resamples + s.failed_resamples, sc::VerdictRule{}.resamples);
+  const double tolerance = sc::VerdictRule{}.tolerance;
+  if (c.verdict == "Janssen holds") {
+    EXPECT_LE(s.deviation_rms.high, tolerance);
+  } else if (c.verdict == "breaks down") {
+    EXPECT_GT(s.deviation_rms.low, tolerance);
+  } else if (c.verdict == "undecided") {
+    EXPECT_LE(s.deviation_rms.low, tolerance);
+    EXPECT_GT(s.deviation_rms.high, tolerance);
+  } else {
+    ASSERT_EQ(c.verdict, "hydrostatic zone");
+    EXPECT_LE(s.vc_deviation_rms.high, tolerance);
+  }
+  EXPECT_GT(s.confidence, 0.0);
+  EXPECT_LE(s.confidence, 1.0);
+  EXPECT_FALSE(s.reason.empty());
   EXPECT_EQ(c.predictions.size(), 3u);
   EXPECT_TRUE(c.predictions[2].defined);  // Walker needs mu_w <= mu: 0.5 <= 0.5
   sc::ReportContext context;
@@ -77,7 +96,13 @@ TEST_F(TinySweep, EnsembleFitsAndOutputs) {
   for (sc::Format f : {sc::Format::markdown, sc::Format::csv, sc::Format::json}) {
     const std::string table = sc::format_table(rows, context, f);
     EXPECT_NE(table.find(c.verdict), std::string::npos) << table;
+    EXPECT_NE(table.find(s.reason), std::string::npos) << table;
   }
+  const std::string csv = sc::format_table(rows, context, sc::Format::csv);
+  EXPECT_NE(csv.find(",verdict,verdict_confidence,deviation_rms,deviation_rms_low,"
+                     "deviation_rms_high,"),
+            std::string::npos)
+      << csv;
   const sc::OutputFiles files = sc::write_outputs(*dir_ / "out", rows, context, true, "gnuplot");
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "summary.h5"));
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "table.json"));

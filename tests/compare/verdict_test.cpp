@@ -185,8 +185,10 @@ TEST(KnownAnswer, VanelClementZoneOfEightDiametersIsSeen) {
   for (unsigned r = 0; r < kReplicas; ++r)
     for (const sc::CaseAnalysis& c : ladder(r, kNone, 0.05, 8.0)) {
       EXPECT_EQ(c.verdict, "hydrostatic zone") << describe(c);
-      EXPECT_LE(c.assessment.zone_a.low, 8.0) << describe(c);
-      EXPECT_GE(c.assessment.zone_a.high, 8.0 - 0.5) << describe(c);
+      // Each seed's whole-profile factor moves the hydrostatic slope rho g, which a fit with the
+      // measured rho can only follow by moving a: a few tenths of d.
+      EXPECT_NEAR(c.assessment.zone_a.value, 8.0, 1.0) << describe(c);
+      EXPECT_GE(c.assessment.zone_a.low - kWindowTop, 1.0) << describe(c);
     }
 }
 

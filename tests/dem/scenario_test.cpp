@@ -36,9 +36,27 @@ TEST(Scenario, PaperPresetAndOverrides) {
 }
 
 TEST(Scenario, ResolvedTomlRoundTrips) {
-  const Scenario s = Scenario::resolve(default_scenario_toml(), "d", {"walls.mu_cylinder=0.8"});
+  // Values away from every default, so that a key the TOML drops or misreads shows up as a
+  // different field after the round trip (comparing two to_toml() strings would not see it).
+  const Scenario s = Scenario::resolve(
+      default_scenario_toml(), "d",
+      {"walls.mu_cylinder=0.8", "silo.radius=7.25", "contact.k_n=3e5", "contact.gamma_t=12",
+       "time.dt=5e-5", "motion.wall=floor", "motion.velocity=0.02", "output.slab_thickness=0.5",
+       "settle.max_time=33"});
   const Scenario t = Scenario::resolve(s.to_toml(), "round trip", {});
-  EXPECT_EQ(s.to_toml(), t.to_toml());
+  EXPECT_DOUBLE_EQ(t.mu_cylinder, 0.8);
+  EXPECT_DOUBLE_EQ(t.silo_radius, 7.25);
+  EXPECT_DOUBLE_EQ(t.contact.k_n, 3e5);
+  EXPECT_DOUBLE_EQ(t.contact.k_t, s.contact.k_t);
+  EXPECT_DOUBLE_EQ(t.contact.gamma_t, 12.0);
+  EXPECT_DOUBLE_EQ(t.dt, 5e-5);
+  EXPECT_EQ(t.motion_wall, "floor");
+  EXPECT_DOUBLE_EQ(t.motion_velocity, 0.02);
+  EXPECT_DOUBLE_EQ(t.slab_thickness, 0.5);
+  EXPECT_DOUBLE_EQ(t.settle_max_time, 33.0);
+  EXPECT_DOUBLE_EQ(t.pour_z_bottom, s.pour_z_bottom);
+  EXPECT_DOUBLE_EQ(t.pour_z_top, s.pour_z_top);
+  EXPECT_EQ(t.to_toml(), s.to_toml());
 }
 
 TEST(Scenario, MisspeltKeyNamesTheKeyAndSuggests) {
