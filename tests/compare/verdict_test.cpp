@@ -44,9 +44,9 @@ std::vector<double> column(const char* name, const std::vector<double>& h, doubl
 using Shape = std::function<double(double)>;
 
 struct Noise {
-  double offset = 0.02;  // relative standard deviation of each seed's whole-profile factor
-  double slab = 0.01;    // relative standard deviation of each slab
-  double surface = 0.05; // d, of each seed's free surface
+  double offset = 0.02;   // relative standard deviation of each seed's whole-profile factor
+  double slab = 0.01;     // relative standard deviation of each slab
+  double surface = 0.05;  // d, of each seed's free surface
 };
 
 // `seeds` seeds of the model (Janssen, or Vanel-Clement with zone a) times (1 + shape(h)), with
@@ -132,7 +132,8 @@ std::vector<sc::CaseAnalysis> ladder(unsigned r, const Shape& shape, double tole
 }
 
 bool opposite(const std::string& a, const std::string& b) {
-  return (a == "Janssen holds" && b == "breaks down") || (a == "breaks down" && b == "Janssen holds");
+  return (a == "Janssen holds" && b == "breaks down") ||
+         (a == "breaks down" && b == "Janssen holds");
 }
 
 void expect_no_flip(const std::vector<sc::CaseAnalysis>& rows) {
@@ -147,9 +148,10 @@ std::string describe(const sc::CaseAnalysis& c) {
   const sc::Assessment& s = c.assessment;
   return c.verdict + " at " + std::to_string(c.ensemble.seeds) + " seeds, deviation " +
          std::to_string(100 * s.deviation_rms.value) + "% [" +
-         std::to_string(100 * s.deviation_rms.low) + ", " + std::to_string(100 * s.deviation_rms.high) +
-         "], a " + std::to_string(s.zone_a.value) + " [" + std::to_string(s.zone_a.low) + ", " +
-         std::to_string(s.zone_a.high) + "]; " + s.reason;
+         std::to_string(100 * s.deviation_rms.low) + ", " +
+         std::to_string(100 * s.deviation_rms.high) + "], a " + std::to_string(s.zone_a.value) +
+         " [" + std::to_string(s.zone_a.low) + ", " + std::to_string(s.zone_a.high) + "]; " +
+         s.reason;
 }
 
 }  // namespace
@@ -259,8 +261,7 @@ TEST(KnownAnswer, OneSeedHasNoIntervalAndDecidesOnlyFarFromTheTolerance) {
 TEST(KnownAnswer, TheReasonNamesAPartlyMobilisedWall) {
   // f = 0.27: the wall carries 27 % of mu_w sigma_rr. The profile itself is Janssen's with
   // k = 0.8, so the fitted k is 0.8 / 1.1 of the measured 1.1.
-  const sc::CaseAnalysis c =
-      sc::analyze(synthetic(5, 5, kNone, 0.0, {}, 0.27, 1.1), options());
+  const sc::CaseAnalysis c = sc::analyze(synthetic(5, 5, kNone, 0.0, {}, 0.27, 1.1), options());
   EXPECT_NEAR(c.assessment.friction.value, 0.27, 0.01);
   EXPECT_LE(c.assessment.friction.low, 0.27);
   EXPECT_GE(c.assessment.friction.high, 0.27);
@@ -272,7 +273,8 @@ TEST(KnownAnswer, TheReasonNamesAPartlyMobilisedWall) {
 }
 
 TEST(Statistics, LagOneAutocorrelation) {
-  EXPECT_NEAR(sc::lag1_autocorrelation(std::vector<double>{1, -1, 1, -1, 1, -1}), -5.0 / 6.0, 1e-12);
+  EXPECT_NEAR(sc::lag1_autocorrelation(std::vector<double>{1, -1, 1, -1, 1, -1}), -5.0 / 6.0,
+              1e-12);
   const std::vector<double> trend = {-3, -2, -1, 0, 1, 2, 3};
   EXPECT_GT(sc::lag1_autocorrelation(trend), sc::lag1_threshold(trend.size()));
   EXPECT_TRUE(std::isnan(sc::lag1_autocorrelation(std::vector<double>{1, 2})));
