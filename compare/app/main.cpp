@@ -13,6 +13,7 @@
 
 #include "siloscope/compare/default_scenario.hpp"
 #include "siloscope/compare/pipeline.hpp"
+#include "siloscope/compare/profile_file.hpp"
 #include "siloscope/compare/range.hpp"
 
 namespace fs = std::filesystem;
@@ -70,6 +71,21 @@ int main(int argc, char** argv) {
   app.add_flag("--before-motion", before_motion,
                "analyse the poured packings at the end of settle, before any wall motion");
   app.add_option("--from", from, "analyse these run files instead of running a sweep");
+  std::vector<std::string> profiles;
+  ProfileFileOptions profile_options;
+  std::string chunk_value_text = "sum";
+  app.add_option("--profile", profiles,
+                 "fit and judge profiles measured elsewhere, one file per seed: CSV (h or z, sigma_zz, "
+                 "[sigma_zz_se], [phi]) or LAMMPS fix ave/chunk output (compare/README.md)");
+  app.add_option("--stress-column", profile_options.stress_column,
+                 "--profile, LAMMPS chunk files: the column with sigma_zz times volume (e.g. v_szz)");
+  app.add_option("--chunk-value", chunk_value_text,
+                 "--profile, LAMMPS chunk files: sum (norm none) or mean (per bead) of that column")
+      ->capture_default_str();
+  app.add_option("--profile-rho", profile_options.rho, "--profile: bulk density rho, m/d^3 (else the file's)");
+  app.add_option("--profile-mu-w", profile_options.mu_w, "--profile: wall friction mu_w (else the file's)");
+  app.add_option("--profile-mu", profile_options.mu,
+                 "--profile: bead-bead friction mu, for the k(mu) predictions (else the file's, or 0.5)");
   app.add_option("--results", results, "results directory: tables, summary.h5, plots/, cases/")
       ->capture_default_str();
   app.add_option("--cache", cache_dir, "DEM case cache (default: RESULTS/cases); may be shared");
@@ -150,7 +166,19 @@ int main(int argc, char** argv) {
     context.free_rho = analysis.free_rho;
     context.density_profile = analysis.density_profile;
 
-    if (!from.empty()) {
+    if (!profiles.empty()) {
+      profile_options.radius = radius;
+      profile_options.chunk_value = parse_chunk_value(chunk_value_text);
+      std::vector<ExternalProfile> seeds;
+      for (const std::string& path : profiles) seeds.push_back(read_profile_file(path, profile_options));
+      PointResult point;
+      point.mu_w = seeds.front().mu_w;
+      point.analysis = analyze(make_profile_ensemble(seeds, ensemble), analysis);
+      rows.push_back(std::move(point));
+      context.stage = "profile";
+      context.packing_note = "profiles given with --profile (" + seeds.front().format + ")";
+      context.scaling = "the profiles' own units (d = 1)";
+    } else if (!from.empty()) {
       rows = analyze_files(from, ensemble, before_motion, analysis, &context.stage);
       context.packing_note = "run files given with --from";
       context.scaling = "own units of the runs (d = 1)";

@@ -123,7 +123,7 @@ WallRatios wall_ratios(const Ensemble& e, const DepthWindow& window, const std::
   for (std::size_t i = 0; i < e.z.size(); ++i) {
     const double h = e.z_surface - e.z[i];
     if (h < window.h_min || h > window.h_max) continue;
-    if (zz[i] > 0.0) k.push_back(rr[i] / zz[i]);
+    if (zz[i] > 0.0 && rr[i] > 0.0) k.push_back(rr[i] / zz[i]);  // rr = 0: no wall data
     if (rr[i] > 0.0 && e.mu_w > 0.0) f.push_back(std::abs(tz[i]) / (e.mu_w * rr[i]));
   }
   return {median(f), median(k)};

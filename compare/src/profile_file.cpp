@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "siloscope/compare/ensemble.hpp"
+
 namespace siloscope::compare {
 namespace {
 
@@ -198,6 +200,78 @@ ExternalProfile read_profile_file(const std::string& path, const ProfileFileOpti
   if (p.by_depth && p.position.front() < 0) throw std::invalid_argument(path + ": a depth h below 0");
   if (!(p.radius > 0)) throw std::invalid_argument(path + ": no silo radius: give --radius or a '# radius = R' line");
   return p;
+}
+
+Ensemble make_profile_ensemble(const std::vector<ExternalProfile>& seeds, const EnsembleOptions& options) {
+  if (seeds.empty()) throw std::invalid_argument("--profile needs at least one file");
+  const ExternalProfile& first = seeds.front();
+  for (const ExternalProfile& p : seeds) {
+    if (p.by_depth != first.by_depth || p.position != first.position)
+      throw std::invalid_argument(p.path + ": its rows differ from " + first.path +
+                                  "'s; the seeds of one point share one grid of h or z");
+    if (p.radius != first.radius || !(p.mu_w == first.mu_w || (std::isnan(p.mu_w) && std::isnan(first.mu_w))))
+      throw std::invalid_argument(p.path + ": silo radius or mu_w differs from " + first.path);
+    if (p.phi.empty() != first.phi.empty())
+      throw std::invalid_argument(p.path + ": phi is given in some files and not in others");
+  }
+  if (!(first.mu_w > 0))
+    throw std::invalid_argument(first.path + ": no wall friction: give --profile-mu-w or a '# mu_w = ...' line (k = R/(2 mu_w l) needs it)");
+  Ensemble e;
+  e.stage = "profile";
+  e.radius = first.radius;
+  e.mu_w = first.mu_w;
+  e.mu_pp = std::isnan(first.mu) ? 0.5 : first.mu;
+  e.gravity = 1.0;
+  e.diameter = 1.0;
+  e.bead_mass = 1.0;
+  const std::size_t rows = first.position.size();
+  const double spacing = (first.position.back() - first.position.front()) / static_cast<double>(rows - 1);
+  // Heights above the floor: for depth files the deepest row's slab lies on the floor.
+  const double column = first.by_depth ? first.position.back() + 0.5 * spacing : 0.0;
+  std::vector<std::size_t> order(rows);
+  for (std::size_t k = 0; k < rows; ++k) {
+    order[k] = first.by_depth ? rows - 1 - k : k;
+    e.z.push_back(first.by_depth ? column - first.position[order[k]] : first.position[k]);
+  }
+  const double n = static_cast<double>(seeds.size());
+  e.phi.assign(rows, 0.0);
+  for (const ExternalProfile& p : seeds) {
+    std::vector<double> zz(rows), phi(rows);
+    for (std::size_t k = 0; k < rows; ++k) {
+      zz[k] = p.sigma_zz[order[k]];
+      if (!p.phi.empty()) phi[k] = p.phi[order[k]];
+    }
+    double surface = column;
+    if (!first.by_depth) {
+      if (p.phi.empty())
+        throw std::invalid_argument(p.path + ": with heights z the free surface comes from phi: add a phi column, or give depths h");
+      surface = find_surface(e.z, phi, options.surface_fraction, e.diameter).z;
+    }
+    for (std::size_t k = 0; k < rows; ++k) e.phi[k] += phi[k] / n;
+    e.sigma_zz_seeds.push_back(std::move(zz));
+    e.sigma_rr_seeds.emplace_back(rows, 0.0);  // no wall stresses: f and k_meas unknown
+    e.tau_rz_seeds.emplace_back(rows, 0.0);
+    e.z_surface_seeds.push_back(surface);
+    e.sources.push_back(p.path);
+  }
+  reduce_seeds(e);
+  const double grain = 6.0 / std::numbers::pi;  // bead mass / bead volume
+  if (!first.phi.empty()) {
+    e.phi_bulk = find_surface(e.z, e.phi, options.surface_fraction, e.diameter).phi_bulk;
+    e.rho = std::isnan(first.rho) ? e.phi_bulk * grain : first.rho;
+  } else {
+    if (std::isnan(first.rho))
+      throw std::invalid_argument(first.path + ": no density: give --profile-rho, a '# rho = ...' line or a phi column");
+    e.rho = first.rho;
+    e.phi_bulk = e.rho / grain;
+    e.phi.assign(rows, e.phi_bulk);
+  }
+  // The floor's load from the bottom slab's stress, the filling mass from the density.
+  const double area = std::numbers::pi * e.radius * e.radius;
+  e.m_app = area * e.sigma_zz.front();
+  for (std::size_t k = 0; k < rows; ++k)
+    if (e.z_surface - e.z[k] > -0.5 * spacing) e.m_fill += area * spacing * e.phi[k] * grain;
+  return e;
 }
 
 }  // namespace siloscope::compare

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <numbers>
+#include <sstream>
 
 #include "siloscope/compare/profile_file.hpp"
 
@@ -113,4 +114,64 @@ TEST(ProfileFile, CsvErrorsNameTheLineAndTheFix) {
   path = write_temp("# radius = 3\nz,sigma_zz\n0.5,3\n2.5,2\n1.5,1\n");
   EXPECT_NE(error_of([&] { read_profile_file(path, {}); }).find("z must increase"), std::string::npos);
   std::filesystem::remove(path);
+}
+
+// ---- the ensemble of external profiles, and its verdict -------------------------------------
+
+#include <random>
+
+#include "siloscope/compare/analysis.hpp"
+#include "siloscope/compare/ensemble.hpp"
+
+TEST(ProfileEnsemble, LammpsSeedsGiveTheRunsColumn) {
+  ProfileFileOptions o = lammps_options();
+  o.mu_w = 0.5;
+  std::vector<ExternalProfile> seeds;
+  for (const char* name : {"silo_seed1.profile", "silo_seed2.profile"}) seeds.push_back(read_profile_file(kLammps + name, o));
+  const Ensemble e = make_profile_ensemble(seeds, EnsembleOptions{});
+  EXPECT_EQ(e.seeds, 2u);
+  // The packings' highest bead tops are at 56.45 and 56.35 d (data/packings/README.md). Counted
+  // by centre, phi falls to half its bulk value about where the top layer's centres are, half a
+  // bead or more below that.
+  EXPECT_LT(e.z_surface, 56.45);
+  EXPECT_GT(e.z_surface, 54.0);
+  EXPECT_NEAR(e.phi_bulk, 0.606, 0.03);
+  // The density below the surface holds the 20000 beads of the run, less the loose top.
+  EXPECT_NEAR(e.m_fill, 20000.0, 0.02 * 20000.0);
+  // The floor carries a share of the column (a wall with mu_w = 0.5 holds the rest).
+  EXPECT_GT(e.m_app / e.m_fill, 0.5);
+  EXPECT_LT(e.m_app / e.m_fill, 1.0);
+  EXPECT_GT(e.sigma_zz_se.at(10), 0.0);  // two seeds: error bars
+  o.mu_w.reset();
+  seeds = {read_profile_file(kLammps + "silo_seed1.profile", o)};
+  EXPECT_NE(error_of([&] { make_profile_ensemble(seeds, EnsembleOptions{}); }).find("--profile-mu-w"), std::string::npos);
+}
+
+TEST(ProfileEnsemble, DepthFilesOfAJanssenColumnAreJudgedJanssen) {
+  // Three seeds of a Janssen column (R = 5 d, rho = 1.15, l = 6 d) with a whole-profile offset
+  // of 1% per seed and 1% slab noise, written as CSV files with depths h.
+  std::mt19937_64 random(20261217);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<ExternalProfile> seeds;
+  ProfileFileOptions o;
+  for (int s = 0; s < 3; ++s) {
+    std::ostringstream csv;
+    csv << "# radius = 5\n# rho = 1.15\n# mu_w = 0.5\nh,sigma_zz\n";
+    const double offset = 1.0 + 0.01 * unit(random);
+    for (int k = 0; k < 30; ++k) {
+      const double h = 0.5 + k;
+      csv << h << "," << 1.15 * 6.0 * (1.0 - std::exp(-h / 6.0)) * offset * (1.0 + 0.01 * unit(random)) << "\n";
+    }
+    const std::string path = write_temp(csv.str());
+    seeds.push_back(read_profile_file(path, o));
+    std::filesystem::remove(path);
+  }
+  const Ensemble e = make_profile_ensemble(seeds, EnsembleOptions{});
+  EXPECT_DOUBLE_EQ(e.z_surface, 30.0);  // the deepest row's slab lies on the floor
+  AnalysisOptions a;
+  a.verdict.resamples = 200;
+  const CaseAnalysis c = analyze(e, a);
+  EXPECT_EQ(c.assessment.verdict, "Janssen holds") << c.assessment.reason;
+  EXPECT_NEAR(c.l, 6.0, 0.2);
+  EXPECT_TRUE(std::isnan(c.k_measured));  // no wall stresses in the files
 }

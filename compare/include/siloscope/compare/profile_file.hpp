@@ -38,6 +38,15 @@ struct ExternalProfile {
   std::int64_t timestep = -1;  // LAMMPS: the last block's step
 };
 
+struct Ensemble;
+struct EnsembleOptions;
+
+// One point from profiles measured elsewhere, one per seed, on one grid and for one silo: the
+// seeds' sigma_zz on the files' slabs, the free surface at h = 0 for depth files (the deepest row
+// is the slab on the floor), or from phi for height files; rho from the files, else from phi.
+// Without wall stresses, f and k_meas stay unknown (NaN). Throws naming the file and the fix.
+Ensemble make_profile_ensemble(const std::vector<ExternalProfile>& seeds, const EnsembleOptions& options);
+
 // Reads a CSV (header row naming `h` or `z`, `sigma_zz`, optional `sigma_zz_se` and `phi`;
 // `# key = value` comment lines for radius, rho, mu_w, mu) or a LAMMPS ave/chunk file (its last
 // block; the bin width from the Coord1 spacing; phi from Ncount, beads of d = 1). Errors name the
