@@ -1,8 +1,11 @@
 // Scenario keys, presets, TOML parsing with unknown-key detection, and validation.
 #include "siloscope/dem/scenario.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -271,10 +274,48 @@ Scenario Scenario::from_file(const std::string& path, const std::vector<std::str
 
 double Scenario::contact_time() const { return linear_contact_time(contact, 0.5 * mass); }
 
+double Scenario::memory_estimate() const {
+  return kBytesPerBead * static_cast<double>(particle_count);
+}
+
+double available_memory() {
+  // MemAvailable counts the page cache the kernel can drop; sysconf's free pages do not.
+  std::ifstream meminfo("/proc/meminfo");
+  std::string name, unit;
+  double kilobytes = 0;
+  while (meminfo >> name >> kilobytes >> unit)
+    if (name == "MemAvailable:") return kilobytes * 1024.0;
+  const long pages = sysconf(_SC_AVPHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page)
+                               : std::numeric_limits<double>::infinity();
+}
+
+void require_memory(const Scenario& s, double available_bytes) {
+  const double needed = s.memory_estimate();
+  if (needed <= available_bytes) return;
+  std::ostringstream msg;
+  msg << std::setprecision(3) << "particles.count = " << s.particle_count << " needs about "
+      << needed / 1e9 << " GB of memory (" << static_cast<int>(Scenario::kBytesPerBead)
+      << " B per bead) but " << available_bytes / 1e9 << " GB is available; at most "
+      << static_cast<long long>(available_bytes / Scenario::kBytesPerBead) << " beads fit";
+  throw ScenarioError(msg.str());
+}
+
 void Scenario::validate() const {
   auto require = [](bool ok, const std::string& msg) {
     if (!ok) throw ScenarioError(msg);
   };
+  // Every number must be finite: an infinite duration or interval becomes a step count that
+  // overflows (a stage of no steps, a sample at every step), an infinite speed a NaN state.
+  {
+    Scenario copy = *this;
+    for (const Field& f : fields()) {
+      const Ref ref = f.bind(copy);
+      if (double* const* value = std::get_if<double*>(&ref))
+        require(std::isfinite(**value), "scenario key '" + std::string(f.key) + "' is " +
+                                            format_value(ref) + "; it must be a finite number");
+    }
+  }
   require(particle_count > 0, "particles.count must be a positive number of beads");
   require(diameter > 0, "particles.diameter must be positive (it is the length unit: use 1)");
   require(mass > 0, "particles.mass must be positive (it is the mass unit: use 1)");
@@ -287,7 +328,7 @@ void Scenario::validate() const {
   require(contact.mu >= 0, "contact.mu must be non-negative");
   require(mu_floor >= 0 && mu_cylinder >= 0 && mu_lid >= 0, "walls.mu_* must be non-negative");
   require(dt > 0, "time.dt must be positive");
-  require(gravity >= 0, "time.gravity must be non-negative (gravity points along -z)");
+  require(gravity >= 0, "time.gravity must be 0 or positive (gravity points along -z)");
   require(skin > 0, "neighbor.skin must be positive (0.1 to 0.5 d is usual)");
   require(sort_every >= 0, "neighbor.sort_every must be 0 (never) or positive");
   require(pour_volume_fraction > 0 && pour_volume_fraction <= 0.6,
@@ -304,13 +345,30 @@ void Scenario::validate() const {
   require(settle_check_interval > 0, "settle.check_interval must be positive");
   require(motion_wall == "none" || motion_wall == "cylinder" || motion_wall == "floor",
           "motion.wall must be none, cylinder or floor");
-  require(motion_duration >= 0 && relax_time >= 0,
-          "motion.duration and motion.relax_time must be non-negative");
+  require(motion_duration >= 0, "motion.duration must be 0 (no wall motion) or positive");
+  require(relax_time >= 0, "motion.relax_time must be 0 (no relaxation) or positive");
   require(output_interval > 0, "output.interval must be positive");
   require(frame_interval >= 0, "output.frame_interval must be 0 (final only) or positive");
   require(slab_thickness > 0, "output.slab_thickness must be positive");
   require(cg_width > 0, "output.cg_width must be positive (about one diameter)");
   require(checkpoint_interval >= 0, "output.checkpoint_interval must be 0 (end only) or positive");
+  // Durations and intervals become step counts (Protocol::steps_of): each must fit the range in
+  // which a double counts steps exactly, so that stages and their sums stay far inside int64.
+  const std::pair<const char*, double> timed[] = {
+      {"settle.max_time", settle_max_time},
+      {"settle.check_interval", settle_check_interval},
+      {"motion.duration", motion_duration},
+      {"motion.relax_time", relax_time},
+      {"output.interval", output_interval},
+      {"output.frame_interval", frame_interval},
+      {"output.checkpoint_interval", checkpoint_interval}};
+  for (const auto& [key, value] : timed) {
+    if (value / dt <= kMaxStageSteps) continue;
+    std::ostringstream msg;
+    msg << key << " = " << value << " tau is " << value / dt << " steps of time.dt = " << dt
+        << " tau; the largest allowed is " << kMaxStageSteps * dt << " tau (2^53 steps)";
+    throw ScenarioError(msg.str());
+  }
   require(threads >= 0, "threads must be 0 (OpenMP default) or positive");
   const double tc = contact_time();
   if (!force_dt && dt > tc / 10.0) {
@@ -350,9 +408,16 @@ std::map<std::string, std::string> Scenario::flat() const {
 }
 
 std::string scenario_keys_help() {
+  // Columns as wide as their longest entry plus two spaces, so that no key runs into its unit.
+  std::size_t key_width = 0, unit_width = 0;
+  for (const Field& f : fields()) {
+    key_width = std::max(key_width, std::strlen(f.key) + 2);
+    unit_width = std::max(unit_width, std::strlen(f.unit) + 2);
+  }
   std::ostringstream out;
   for (const Field& f : fields())
-    out << std::left << std::setw(26) << f.key << std::setw(11) << f.unit << f.help << "\n";
+    out << std::left << std::setw(static_cast<int>(key_width)) << f.key
+        << std::setw(static_cast<int>(unit_width)) << f.unit << f.help << "\n";
   return out.str();
 }
 

@@ -79,8 +79,22 @@ struct Scenario {
 
   SimulationSettings simulation_settings() const;
   double contact_time() const;  // linear-spring estimate used to judge dt
+  // Throws a ScenarioError naming the key unless every value lies in its domain: numbers
+  // finite, durations and intervals at most kMaxStageSteps steps of time.dt.
   void validate() const;
+
+  // 2^53: the largest step count a double holds exactly (durations / dt are rounded in it).
+  static constexpr double kMaxStageSteps = 9007199254740992.0;
+  // Peak resident memory per bead of a run, rounded up from the 941-950 B per particle measured
+  // at N = 20000 (the end of a run, when the writer's buffers join the engine's arrays).
+  static constexpr double kBytesPerBead = 1000.0;
+  double memory_estimate() const;  // bytes at the peak of a run
 };
+
+// Memory the system can give this process now (MemAvailable of /proc/meminfo), in bytes.
+double available_memory();
+// Throws a ScenarioError naming particles.count if a run would need more than `available_bytes`.
+void require_memory(const Scenario& s, double available_bytes);
 
 // The scenario the CLI uses when none is given: a small silo that pours and settles in minutes.
 std::string default_scenario_toml();
