@@ -49,19 +49,25 @@ void FrameSpool::append(std::int64_t step, double time, const Particles& p) {
   const hsize_t n = p.size();
   // Written under a temporary name and renamed once closed: a frame file that exists is whole.
   const std::string path = file(k), temporary = path + ".part";
-  h5::File f = h5::File::create(temporary);
-  f.attribute("/", "token", std::vector<std::int64_t>{as_stored(token_)});
-  f.attribute("/", "step", std::vector<std::int64_t>{step});
-  f.attribute("/", "time", time);
-  f.attribute("/", "beads", std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
-  // Uncompressed: a frame is written once and read once, and soon.
-  write_vectors(f, "/position", p.position, false);
-  write_vectors(f, "/velocity", p.velocity, false);
-  write_vectors(f, "/angular_velocity", p.angular_velocity, false);
-  f.write("/radius", p.radius, {n});
-  f.write("/mass", p.mass, {n});
-  f.write("/id", p.id, {n});
-  f.close();
+  try {
+    h5::File f = h5::File::create(temporary);
+    f.attribute("/", "token", std::vector<std::int64_t>{as_stored(token_)});
+    f.attribute("/", "step", std::vector<std::int64_t>{step});
+    f.attribute("/", "time", time);
+    f.attribute("/", "beads", std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
+    // Uncompressed: a frame is written once and read once, and soon.
+    write_vectors(f, "/position", p.position, false);
+    write_vectors(f, "/velocity", p.velocity, false);
+    write_vectors(f, "/angular_velocity", p.angular_velocity, false);
+    f.write("/radius", p.radius, {n});
+    f.write("/mass", p.mass, {n});
+    f.write("/id", p.id, {n});
+    f.close();
+  } catch (...) {
+    std::error_code ignored;  // the write's own error is the one to report
+    fs::remove(temporary, ignored);
+    throw;
+  }
   fs::rename(temporary, path);
   entries_.push_back({step, time, p.size()});
 }

@@ -9,8 +9,14 @@ namespace siloscope::dem::h5 {
 namespace {
 
 // HDF5 prints its own error stack by default; we report through exceptions instead.
+// H5dont_atexit comes first (before the library initialises): HDF5 1.10 keeps a file whose close
+// failed (a full disk) half-released among its open files, and its shutdown at exit closes it a
+// second time and crashes. Every file here is closed by its File, so the shutdown has no work.
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silence_hdf5;
 

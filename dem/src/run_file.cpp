@@ -3,10 +3,12 @@
 
 #include <unistd.h>
 
-#include <cmath>
-#include <cstdio>
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -20,11 +22,19 @@ namespace siloscope::dem {
 namespace fs = std::filesystem;
 
 void check_output_path(const std::string& path, bool overwrite) {
+  if (path.empty()) throw ScenarioError("the output file name is empty; give one with --out");
+  if (fs::is_directory(path))
+    throw ScenarioError("output file '" + path + "' is a directory; give a file name with --out");
   if (fs::exists(path) && !overwrite)
     throw ScenarioError("output file '" + path + "' exists; pass --force to overwrite it");
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty() && !fs::is_directory(parent))
     throw ScenarioError("output directory '" + parent.string() + "' does not exist");
+  // The file is written under a temporary name in the same directory, then renamed.
+  if (::access(parent.empty() ? "." : parent.c_str(), W_OK | X_OK) != 0)
+    throw ScenarioError("output directory '" +
+                        (parent.empty() ? std::string(".") : parent.string()) +
+                        "' is not writable");
 }
 
 std::vector<Vec3> unflatten(const std::vector<double>& v, const std::string& what) {
@@ -211,10 +221,53 @@ void write_checkpoint(h5::File& f, const Protocol& protocol) {
 
 }  // namespace
 
-void write_run_file(const std::string& path, const Protocol& protocol, bool overwrite) {
-  check_output_path(path, overwrite);
-  const std::string temporary = path + ".part." + std::to_string(::getpid());
+namespace {
+
+std::string temporary_for(const std::string& path) {
+  return path + ".part." + std::to_string(::getpid());
+}
+
+// Removes the temporaries written so far unless released: whatever fails, no part file stays.
+class Temporaries {
+ public:
+  Temporaries() = default;
+  Temporaries(const Temporaries&) = delete;
+  Temporaries& operator=(const Temporaries&) = delete;
+  ~Temporaries() {
+    for (const auto& [temporary, final_path] : files_) std::remove(temporary.c_str());
+  }
+  const std::string& add(const std::string& final_path) {
+    files_.emplace_back(temporary_for(final_path), final_path);
+    return files_.back().first;
+  }
+  // Renames every file into place, once all of them are whole.
+  void commit() {
+    for (const auto& [temporary, final_path] : files_) fs::rename(temporary, final_path);
+    files_.clear();
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> files_;
+};
+
+void write_run_file_body(const std::string& temporary, const Protocol& protocol);
+
+// `path`'s contents under the name `temporary`; a failure names `path` and the system's reason
+// (a full disk, a file-size limit).
+void write_run_file_to(const std::string& temporary, const std::string& path,
+                       const Protocol& protocol) {
+  errno = 0;
   try {
+    write_run_file_body(temporary, protocol);
+  } catch (const std::exception& e) {
+    const int reason = errno;
+    throw h5::Error("writing " + path + " failed: " + e.what() +
+                    (reason ? " (" + std::string(std::strerror(reason)) + ")" : std::string()));
+  }
+}
+
+void write_run_file_body(const std::string& temporary, const Protocol& protocol) {
+  {
     h5::File f = h5::File::create(temporary);
     f.make_group("/h5md/author");
     f.make_group("/h5md/creator");
@@ -319,11 +372,16 @@ void write_run_file(const std::string& path, const Protocol& protocol, bool over
     if (!frames_spooled(protocol)) write_frames(f, protocol);
     write_checkpoint(f, protocol);
     f.close();  // a file whose close failed is incomplete: it must not be renamed into place
-  } catch (...) {
-    std::remove(temporary.c_str());
-    throw;
   }
-  fs::rename(temporary, path);
+}
+
+}  // namespace
+
+void write_run_file(const std::string& path, const Protocol& protocol, bool overwrite) {
+  check_output_path(path, overwrite);
+  Temporaries files;
+  write_run_file_to(files.add(path), path, protocol);
+  files.commit();
 }
 
 std::string sidecar_path(const std::string& run_path, const std::string& extension) {
@@ -334,28 +392,23 @@ std::string sidecar_path(const std::string& run_path, const std::string& extensi
 }
 
 namespace {
-void write_atomically(const std::string& path, bool overwrite, const std::function<void(std::ostream&)>& body) {
-  check_output_path(path, overwrite);
-  const std::string temporary = path + ".part." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary);
-    if (!out) throw ScenarioError("cannot write " + temporary);
-    body(out);
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw ScenarioError("writing " + path + " failed (disk full?)");
-    }
-  }
-  fs::rename(temporary, path);
+void write_text(const std::string& temporary, const std::string& path,
+                const std::function<void(std::ostream&)>& body) {
+  std::ofstream out(temporary);
+  if (!out) throw ScenarioError("cannot write " + temporary);
+  body(out);
+  out.close();  // the last buffer goes out here: a full disk shows only now
+  if (!out) throw ScenarioError("writing " + path + " failed (disk full?)");
 }
-}  // namespace
 
-void write_sidecars(const std::string& run_path, const Protocol& protocol, bool overwrite) {
+// The sidecars of `run_path` under the temporary names `files` gives them.
+void write_sidecars_to(Temporaries& files, const std::string& run_path, const Protocol& protocol) {
   const std::vector<FrameView> frames = protocol.frames();
   if (frames.empty()) return;
   const std::size_t n = frames.back().beads;
   const std::string h5_name = fs::path(run_path).filename().string();
-  write_atomically(sidecar_path(run_path, ".xdmf"), overwrite, [&](std::ostream& out) {
+  const std::string xdmf = sidecar_path(run_path, ".xdmf");
+  write_text(files.add(xdmf), xdmf, [&](std::ostream& out) {
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
         << "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     auto slab = [&](std::size_t f, const std::string& dataset) {
@@ -380,7 +433,8 @@ void write_sidecars(const std::string& run_path, const Protocol& protocol, bool 
     out << "  </Grid>\n </Domain>\n</Xdmf>\n";
   });
   const double radius = protocol.scenario().silo_radius;
-  write_atomically(sidecar_path(run_path, ".dump"), overwrite, [&](std::ostream& out) {
+  const std::string dump = sidecar_path(run_path, ".dump");
+  write_text(files.add(dump), dump, [&](std::ostream& out) {
     out.precision(10);
     Particles scratch;
     for (const FrameView& fr : frames) {
@@ -399,6 +453,27 @@ void write_sidecars(const std::string& run_path, const Protocol& protocol, bool 
             << p.velocity[i].z() << " " << p.radius[i] << "\n";
     }
   });
+}
+}  // namespace
+
+void write_sidecars(const std::string& run_path, const Protocol& protocol, bool overwrite) {
+  check_output_path(sidecar_path(run_path, ".xdmf"), overwrite);
+  check_output_path(sidecar_path(run_path, ".dump"), overwrite);
+  Temporaries files;
+  write_sidecars_to(files, run_path, protocol);
+  files.commit();
+}
+
+void write_outputs(const std::string& run_path, const Protocol& protocol, bool overwrite) {
+  for (const std::string& path : output_paths(run_path)) check_output_path(path, overwrite);
+  Temporaries files;
+  write_run_file_to(files.add(run_path), run_path, protocol);
+  write_sidecars_to(files, run_path, protocol);
+  files.commit();
+}
+
+std::vector<std::string> output_paths(const std::string& run_path) {
+  return {run_path, sidecar_path(run_path, ".xdmf"), sidecar_path(run_path, ".dump")};
 }
 
 std::size_t RunData::last_sample_of(const std::string& stage) const {
@@ -562,6 +637,23 @@ SimulationState read_final_state(const std::string& path) {
   st.step = int_attr("step");
   st.rebuilds = int_attr("rebuilds");
   return st;
+}
+
+bool run_is_complete(const std::string& path) {
+  read_run_file(path);  // throws, naming the file, unless it is a readable run file
+  const h5::File f = h5::File::open_read(path);
+  return f.exists("/checkpoint") && f.has_attribute("/checkpoint", "complete") &&
+         f.read_double_attribute("/checkpoint", "complete") == 1.0;
+}
+
+std::optional<double> recorded_silo_radius(const std::string& path) {
+  const h5::File f = h5::File::open_read(path);
+  if (!f.exists("/parameters")) return std::nullopt;
+  if (f.has_attribute("/parameters", "silo.radius"))
+    return std::stod(f.read_string_attribute("/parameters", "silo.radius"));
+  if (f.has_attribute("/parameters", "silo_radius"))
+    return f.read_double_attribute("/parameters", "silo_radius");
+  return std::nullopt;
 }
 
 namespace {

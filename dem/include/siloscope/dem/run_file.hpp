@@ -21,10 +21,17 @@ class File;
 void write_sidecars(const std::string& run_path, const Protocol& protocol, bool overwrite);
 std::string sidecar_path(const std::string& run_path, const std::string& extension);
 
-// Throws if `path` exists and `overwrite` is false, before any work is done.
+// Throws unless `path` can be written: not empty, not a directory, in a writable directory that
+// exists, and not an existing file unless `overwrite`. Called before any work is done.
 void check_output_path(const std::string& path, bool overwrite);
 
 void write_run_file(const std::string& path, const Protocol& protocol, bool overwrite);
+// The run file and its sidecars, each written whole under a temporary name; renamed into place
+// only once all are written, so that a failure (a full disk) leaves the earlier files as they
+// were and no part file behind.
+void write_outputs(const std::string& run_path, const Protocol& protocol, bool overwrite);
+// The run file and its sidecars' paths.
+std::vector<std::string> output_paths(const std::string& run_path);
 
 // What a reader needs of a finished run: the resolved scenario, slab edges, and every sample.
 struct RunData {
@@ -54,10 +61,16 @@ struct RunData {
 };
 
 RunData read_run_file(const std::string& path);
+// True for the run file of a finished run, false for a checkpoint; throws, naming the file and
+// what is wrong, for anything that is not a readable run file.
+bool run_is_complete(const std::string& path);
 
 // The simulation state saved in a run file's /checkpoint group (its final state, or where an
 // interrupted run stopped).
 SimulationState read_final_state(const std::string& path);
+// The silo radius a run file (/parameters@silo.radius) or a bare packing
+// (/parameters@silo_radius) records; none if it records none.
+std::optional<double> recorded_silo_radius(const std::string& path);
 
 // Rebuilds a protocol from a checkpoint (scenario, state, protocol position, samples so far, and
 // the trajectory frames unless they were spooled: see spooled_frames).
