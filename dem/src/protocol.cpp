@@ -1,7 +1,9 @@
 // Stage driver for pour, settle, wall motion and relaxation (see protocol.hpp).
 #include "siloscope/dem/protocol.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "siloscope/dem/run_file.hpp"
@@ -12,17 +14,59 @@ namespace {
 WallKind moving_wall(const Scenario& s) {
   return s.motion_wall == "floor" ? WallKind::kFloor : WallKind::kCylinder;
 }
+
+// Refused before the engine's arrays are made for it.
+const Scenario& fitting_in_memory(const Scenario& s) {
+  require_memory(s, available_memory());
+  return s;
+}
+
+// A packing fixes the beads and the silo they lie in; a scenario stating other values would run
+// the packing's geometry under the scenario's numbers (its /parameters, its log, its analysis).
+void require_packing_matches(const Scenario& s, const SimulationState& state) {
+  const std::string& path = s.initial_packing;
+  auto mismatch = [&](const std::string& key, double scenario_value, double packing_value,
+                      const std::string& how) {
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << key << " = " << scenario_value << " but initial.packing " << path << " has "
+        << packing_value << how << "; set " << key << " = " << packing_value
+        << " to match it, or use a packing made with " << key << " = " << scenario_value;
+    throw ScenarioError(msg.str());
+  };
+  const Particles& p = state.particles;
+  if (p.size() != static_cast<std::size_t>(s.particle_count))
+    mismatch("particles.count", double(s.particle_count), double(p.size()), " beads");
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::abs(2.0 * p.radius[i] - s.diameter) > 1e-9 * s.diameter)
+      mismatch("particles.diameter", s.diameter, 2.0 * p.radius[i],
+               " (bead " + std::to_string(i) + ")");
+  if (const std::optional<double> recorded = recorded_silo_radius(path)) {
+    if (std::abs(*recorded - s.silo_radius) > 1e-9 * s.silo_radius)
+      mismatch("silo.radius", s.silo_radius, *recorded, " recorded");
+    return;
+  }
+  // A packing that records no radius: its beads must fill this cylinder (the outermost touches
+  // the wall in a settled packing, overlapping it by far less than a tenth of a diameter).
+  double extent = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    extent = std::max(extent, std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i]);
+  if (extent > s.silo_radius + 0.1 * s.diameter || extent < s.silo_radius - s.diameter)
+    mismatch("silo.radius", s.silo_radius, extent, " as the outermost bead's reach");
+}
 }  // namespace
 
 Protocol::Protocol(const Scenario& scenario)
-    : scenario_(scenario), sim_(scenario.simulation_settings()), pourer_(scenario) {
+    : scenario_(fitting_in_memory(scenario)),
+      sim_(scenario.simulation_settings()),
+      pourer_(scenario) {
   if (!scenario_.initial_packing.empty()) {
     // Start from the final state of an earlier run: its beads, contacts and histories, with this
     // scenario's friction and walls at rest (the paper's series start from one packing).
     SimulationState state = read_final_state(scenario_.initial_packing);
+    require_packing_matches(scenario_, state);
     for (Vec3& v : state.wall_velocity) v.setZero();
     sim_.restore(state);
-    scenario_.particle_count = static_cast<std::int64_t>(state.particles.size());
     pourer_.set_target(0);
     position_.stage = 1;
     position_.stage_start_step = sim_.step_index();

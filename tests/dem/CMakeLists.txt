@@ -7,6 +7,7 @@ add_executable(dem_tests
   column_test.cpp
   restart_test.cpp
   measure_test.cpp
-  thread_balance_test.cpp)
+  thread_balance_test.cpp
+  validation_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
