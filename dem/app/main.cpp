@@ -1,13 +1,13 @@
 // dem: command-line front end of the DEM engine (run a scenario, list keys, show a scenario).
 #include <omp.h>
 
-#include <atomic>
-#include <csignal>
-#include <filesystem>
-
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -93,8 +93,7 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The run is over and measured: its pair results make room for the writer's buffers.
   protocol.simulation().release_pair_results();
-  write_run_file(out, protocol, force);
-  write_sidecars(out, protocol, force);
+  write_outputs(out, protocol, force);
   std::filesystem::remove(checkpoint);
   std::filesystem::remove_all(spool);
 
@@ -119,9 +118,7 @@ int run(const std::string& path, const std::vector<std::string>& sets, const std
   Scenario sc = load(path, sets);
   if (threads > 0) sc.threads = threads;
   if (sc.threads > 0) omp_set_num_threads(sc.threads);
-  check_output_path(out, force);
-  check_output_path(sidecar_path(out, ".xdmf"), force);
-  check_output_path(sidecar_path(out, ".dump"), force);
+  for (const std::string& path : output_paths(out)) check_output_path(path, force);
   // What an interrupted run to the same output left is not scratch while it can be resumed, that
   // is while its checkpoint is there; frames without a checkpoint (a run killed before its
   // first) can never be resumed and are cleared.
@@ -141,11 +138,18 @@ int resume(const std::string& out, int threads, double stop_at) {
   const std::string checkpoint = checkpoint_path_for(out);
   if (!std::filesystem::exists(checkpoint)) {
     if (std::filesystem::exists(out)) {
+      try {
+        if (!run_is_complete(out)) throw ScenarioError("it records an unfinished run");
+      } catch (const std::exception& e) {
+        throw ScenarioError("cannot resume " + out + ": there is no checkpoint " + checkpoint +
+                            ", and " + out + " is not a complete run file (" + e.what() + ")");
+      }
       std::printf("dem: %s is complete; nothing to resume\n", out.c_str());
       return 0;
     }
     throw ScenarioError("no checkpoint " + checkpoint + " to resume " + out + " from");
   }
+  for (const std::string& path : output_paths(out)) check_output_path(path, true);
   Protocol protocol = resume_protocol(checkpoint);
   if (const auto spooled = spooled_frames(checkpoint))
     protocol.set_frame_store(FrameSpool::reopen(frame_spool_path_for(out), spooled->count, spooled->token));
@@ -164,6 +168,9 @@ int main(int argc, char** argv) {
   // the heap: 2.2 MB, 110 bytes per particle, at N = 20000.
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 #endif
+  // A write past the file-size limit (ulimit -f) fails with EFBIG, like one on a full disk, and
+  // is reported and cleaned up like it, instead of killing the process mid-file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"Siloscope DEM: spheres poured into a cylindrical silo, Hertzian history contacts"};
   app.require_subcommand(1);
   std::string scenario, out = "run.h5";
@@ -198,7 +205,15 @@ int main(int argc, char** argv) {
   show_cmd->add_option("scenario", scenario, "scenario TOML file")->check(CLI::ExistingFile);
   show_cmd->add_option("--set", sets, "override a scenario key (repeatable)");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    std::fprintf(stderr, "dem: error: %s (dem --help lists the options)\n", message.c_str());
+    return 1;
+  }
   try {
     if (*run_cmd) return run(scenario, sets, out, force, threads, stop_at);
     if (*resume_cmd) return resume(resume_out, threads, stop_at);

@@ -11,3 +11,12 @@ add_executable(dem_tests
   validation_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The dem binary itself: exit codes, one-line errors, output files (dem_cli_test.sh).
+foreach(case FullDiskWriteExitsOneAndKeepsTheEarlierFile ResumeOfACorruptOrNonHdf5FileIsAnError
+             OutputPathIsCheckedBeforeTheRun OptionErrorsAreOneLineAndExitOne
+             BadScenarioValuesFailBeforeTheRun)
+  add_test(NAME DemCli.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_cli_test.sh $<TARGET_FILE:dem> ${case})
+  set_tests_properties(DemCli.${case} PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+endforeach()
