@@ -186,14 +186,15 @@ int main(int argc, char** argv) {
                     "overwrite the output file if it exists, and discard an interrupted run's checkpoint and frames");
   run_cmd->add_option("--set", sets, "override a scenario key: --set silo.radius=6 (repeatable)");
   run_cmd->add_option("--threads", threads, "OpenMP threads (default: the scenario's, else all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
 
   double stop_at = -1.0;
   run_cmd->add_option("--stop-at", stop_at, "stop with a checkpoint once simulated time reaches this (tau)");
   CLI::App* resume_cmd = app.add_subcommand("resume", "continue an interrupted run from its checkpoint");
   std::string resume_out;
   resume_cmd->add_option("run", resume_out, "the run file the interrupted run was writing")->required();
-  resume_cmd->add_option("--threads", threads, "OpenMP threads (default: the scenario's)");
+  resume_cmd->add_option("--threads", threads, "OpenMP threads (default: the scenario's)")
+      ->check(CLI::Range(0, 4096));
   resume_cmd->add_option("--stop-at", stop_at, "stop again once simulated time reaches this (tau)");
 
   CLI::App* analyze_cmd = app.add_subcommand("analyze", "summarise a run file: stages, M_app, Coulomb shares, checks");
