@@ -80,17 +80,20 @@ ResumeOfACorruptOrNonHdf5FileIsAnError)
   [[ $out == *"complete; nothing to resume"* ]] || fail "resume of a complete run said: $out"
   ;;
 OutputPathIsCheckedBeforeTheRun)
+  # Refused before the run starts: dem prints nothing on stdout (its first line names the run).
   mkdir folder
   for target in "" folder missing/run.h5; do
-    run_dem run tiny.toml --out "$target" --threads 1
-    expect_error "output"
-    [[ $out != *"dem: stage"* ]] || fail "--out '$target': the simulation ran before the error"
-    no_part_files
+    for force in "" --force; do
+      run_dem run tiny.toml --out "$target" $force --threads 1
+      expect_error "output"
+      [ -z "$out" ] || fail "--out '$target' $force: the run started before the error: $out"
+      no_part_files
+    done
   done
   touch taken.h5
   run_dem run tiny.toml --out taken.h5 --threads 1
   expect_error "--force"
-  [[ $out != *"dem: stage"* ]] || fail "existing output: the simulation ran before the error"
+  [ -z "$out" ] || fail "existing output: the run started before the error: $out"
   ;;
 OptionErrorsAreOneLineAndExitOne)
   run_dem run --bogus
@@ -110,7 +113,7 @@ BadScenarioValuesFailBeforeTheRun)
              particles.count=100000000000; do
     run_dem run tiny.toml --set motion.wall=cylinder --set "$set" --out run.h5 --force --threads 1
     expect_error "${set%%=*}"
-    [[ $out != *"dem: stage"* ]] || fail "--set $set: the simulation ran before the error"
+    [ -z "$out" ] || fail "--set $set: the run started before the error: $out"
   done
   ;;
 *)
