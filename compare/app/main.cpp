@@ -4,8 +4,11 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -29,6 +32,48 @@ std::string default_dem() {
 }
 
 void status(const std::string& line) { std::fprintf(stderr, "compare: %s\n", line.c_str()); }
+
+std::string shortest(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+// A finite number in an interval; CLI::Range alone lets NaN through (every comparison with it is
+// false). The check runs while the command line is parsed, so a bad value stops compare before
+// any DEM run.
+CLI::Validator finite_in(double lo, bool lo_open, double hi, bool hi_open) {
+  std::string domain = std::string(lo_open ? "(" : "[") + (std::isinf(lo) ? "-inf" : shortest(lo)) +
+                       ", " + (std::isinf(hi) ? "inf" : shortest(hi)) + (hi_open ? ")" : "]");
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const char* begin = text.c_str();
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(begin, &end);
+        if (end == begin || *end != '\0') return "'" + text + "' is not a number";
+        const bool inside =
+            std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+        if (!inside) return "must be a finite number in " + domain + ", not " + text;
+        return {};
+      },
+      "in " + domain);
+}
+
+// A whole number >= min written in decimal digits (an unsigned option would take -1 as 2^64-1).
+CLI::Validator whole_at_least(unsigned long long min) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const bool digits =
+            !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        errno = 0;
+        const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+        if (!digits || errno == ERANGE || v < min)
+          return "'" + text + "' is not a whole number >= " + std::to_string(min);
+        return {};
+      },
+      "whole number >= " + std::to_string(min));
+}
 
 }  // namespace
 
@@ -60,13 +105,21 @@ int main(int argc, char** argv) {
                  "(step 1); each is run in its own units with R/d = --radius / d")
       ->capture_default_str();
   app.add_option("--seeds", seeds, "independent packings per point (>= 2 gives error bars)")
-      ->capture_default_str();
-  app.add_option("--first-seed", first_seed, "seed of the first packing")->capture_default_str();
-  app.add_option("--radius", radius, "silo radius in the fixed length unit (default: the scenario's silo.radius)");
+      ->capture_default_str()
+      ->check(whole_at_least(1));
+  app.add_option("--first-seed", first_seed, "seed of the first packing")
+      ->capture_default_str()
+      ->check(whole_at_least(0));
+  app.add_option("--radius", radius,
+                 "silo radius in the fixed length unit (default: the scenario's silo.radius)")
+      ->check(finite_in(0.0, true, INFINITY, true));
   app.add_option("--count", count,
-                 "beads at d = 1; N(d) = count / d^3 keeps the fill (default: particles.count)");
+                 "beads at d = 1; N(d) = count / d^3 keeps the fill (default: particles.count)")
+      ->check(finite_in(0.0, true, INFINITY, true));
   app.add_option("--preset", preset, "contact preset: landry or paper (physics.md)");
-  app.add_option("--wall-velocity", wall_velocity, "velocity of the dragged wall, d/tau (motion.velocity)");
+  app.add_option("--wall-velocity", wall_velocity,
+                 "velocity of the dragged wall, d/tau (motion.velocity)")
+      ->check(finite_in(-INFINITY, true, INFINITY, true));
   app.add_flag("--before-motion", before_motion,
                "analyse the poured packings at the end of settle, before any wall motion");
   app.add_option("--from", from, "analyse these run files instead of running a sweep");
@@ -74,13 +127,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--cache", cache_dir, "DEM case cache (default: RESULTS/cases); may be shared");
   app.add_option("--format", format_text, "stdout table: markdown, csv or json")->capture_default_str();
-  app.add_option("--jobs,-j", jobs, "dem processes at once (each --threads 1)")->capture_default_str();
+  app.add_option("--jobs,-j", jobs, "dem processes at once (each --threads 1)")
+      ->capture_default_str()
+      ->check(whole_at_least(1));
   app.add_option("--window-top", window.exclude_top,
                  "fit window: leave out this many bead diameters below the free surface")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, false, INFINITY, true));
   app.add_option("--window-bottom", window.exclude_bottom,
                  "fit window: leave out this many bead diameters above the floor")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, false, INFINITY, true));
   app.add_option("--scenario", scenario, "base scenario TOML (default: compare's embedded small silo)");
   app.add_option("--dem", dem, "dem executable")->capture_default_str();
   app.add_option("--dem-set", dem_sets, "pass a scenario override to every case: --dem-set key=value");
@@ -90,33 +147,48 @@ int main(int argc, char** argv) {
   app.add_option("--packing", packing_text,
                  "auto, shared (all mu_w from one poured packing per seed) or own (each case pours)")
       ->capture_default_str();
-  app.add_option("--packing-mu", packing_mu, "wall friction of the shared pour (default: the scenario's)");
+  app.add_option("--packing-mu", packing_mu,
+                 "wall friction of the shared pour (default: the scenario's)")
+      ->check(finite_in(0.0, false, INFINITY, true));
   app.add_option("--average", ensemble.average_time,
                  "average the profile over this many tau before the stage end (0: last sample)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, false, INFINITY, true));
   app.add_option("--surface-fraction", ensemble.surface_fraction,
                  "free surface where phi falls to this fraction of the bulk")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, true, 1.0, true));
   app.add_flag("--free-rho", analysis.free_rho, "fit rho in Janssen too (default: measured bulk rho)");
   std::string density_text = "bulk";
   app.add_option("--density", density_text,
                  "rho in the models: bulk (phi_bulk 6/pi, constant) or profile (measured phi(h))")
       ->capture_default_str();
-  app.add_option("--chi2-max", analysis.verdict.chi2_max, "verdict: a model fits if chi2/dof <= this (seeds >= 2)")
-      ->capture_default_str();
+  app.add_option("--chi2-max", analysis.verdict.chi2_max,
+                 "verdict: a model fits if chi2/dof <= this (seeds >= 2)")
+      ->capture_default_str()
+      ->check(finite_in(0.0, true, INFINITY, true));
   app.add_option("--rms-max", analysis.verdict.rms_max,
                  "verdict with one seed: a model fits if its RMS relative deviation <= this")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, true, INFINITY, true));
   app.add_option("--delta-aic", analysis.verdict.delta_aic,
                  "verdict: Vanel-Clement must lower AIC by more than this")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, false, INFINITY, true));
   app.add_option("--zone-min", analysis.verdict.zone_min_depth,
                  "verdict: a hydrostatic zone must reach this many d into the fit window")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, false, INFINITY, true));
   app.add_flag("--no-plots", no_plots, "skip the gnuplot figures");
   app.add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "compare: error: %s (see compare --help)\n", e.what());
+    return 1;
+  }
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors arrive as exceptions with their own text
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -125,9 +197,6 @@ int main(int argc, char** argv) {
     if (density_text != "bulk" && density_text != "profile")
       throw std::invalid_argument("--density '" + density_text + "': use bulk or profile");
     analysis.density_profile = density_text == "profile";
-    if (!(window.exclude_top >= 0.0 && window.exclude_bottom >= 0.0))
-      throw std::invalid_argument("--window-top and --window-bottom must be >= 0");
-    if (jobs == 0) throw std::invalid_argument("--jobs must be at least 1");
     const fs::path dir = results;
     std::vector<PointResult> rows;
     ReportContext context;

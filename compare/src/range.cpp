@@ -49,6 +49,12 @@ std::vector<double> parse_range(std::string_view text, double default_step,
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
+    // A value listed twice would be a second, identical row of every table.
+    for (std::size_t i = 1; i < values.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (values[j] == values[i])
+          throw std::invalid_argument(quote(option, text) + ": " + shortest(values[i]) +
+                                      " is listed twice; give each value once");
     return values;
   }
   const std::string_view rest = text.substr(dots + 2);

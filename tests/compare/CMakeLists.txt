@@ -3,6 +3,7 @@
 add_executable(compare_tests
   bound_transform_test.cpp
   cache_test.cpp
+  cli_test.cpp
   coverage_test.cpp
   fit_test.cpp
   range_test.cpp
@@ -10,6 +11,7 @@ add_executable(compare_tests
   sweep_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE Siloscope::compare GTest::gtest_main)
-target_compile_definitions(compare_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>")
-add_dependencies(compare_tests dem)
+target_compile_definitions(compare_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>"
+                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>")
+add_dependencies(compare_tests dem compare)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -46,3 +46,15 @@ TEST(Range, BadInputNamesTheOption) {
     EXPECT_NE(std::string(e.what()).find("no points"), std::string::npos) << e.what();
   }
 }
+
+TEST(Range, ValueListedTwiceIsRefused) {
+  try {
+    sc::parse_range("0.5,0.2,0.5", 0.2, "--mu");
+    FAIL() << "a value listed twice gave a list";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--mu '0.5,0.2,0.5': 0.5 is listed twice; give each value once");
+  }
+  EXPECT_THROW(sc::parse_range("1,1.0", 1.0, "--d"), std::invalid_argument);
+  EXPECT_EQ(sc::parse_range("0.5,0.2", 0.2, "--mu").size(), 2u);
+}

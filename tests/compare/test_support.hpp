@@ -19,6 +19,19 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 }
 
 inline std::string real_dem() { return SILOSCOPE_DEM_EXECUTABLE; }
+inline std::string compare_executable() { return SILOSCOPE_COMPARE_EXECUTABLE; }
+
+// A dem that only appends every call's arguments to `log` and succeeds: for checks that must end
+// before compare calls dem at all.
+inline std::filesystem::path write_recording_dem(const std::filesystem::path& dir,
+                                                 const std::filesystem::path& log) {
+  const auto path = dir / "recording-dem";
+  std::ofstream out(path);
+  out << "#!/bin/sh\necho \"$@\" >> '" << log.string() << "'\n";
+  out.close();
+  std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+  return path;
+}
 
 // A dem stand-in: `show` and `keys` go to the real dem; `run` appends its arguments to `log`,
 // fails (exit 3) for a scenario with settle.max_time = 13, and otherwise writes a placeholder
