@@ -31,6 +31,12 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# xxHash (libxxhash-dev) has no CMake config: its header and library are found directly.
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
+add_library(xxHash::xxhash UNKNOWN IMPORTED)
+set_target_properties(xxHash::xxhash PROPERTIES IMPORTED_LOCATION "${XXHASH_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${XXHASH_INCLUDE_DIR}")
 # libgomp and the C++ runtime linked into dem statically, like HDF5 above: of the shared ones a
 # process keeps ~1.2 MB resident (60 bytes per particle at N = 20000) for the parts it never calls.
 option(SILOSCOPE_STATIC_RUNTIME "Link libgomp, libstdc++ and libgcc into dem statically (less memory)" ON)

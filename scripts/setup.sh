@@ -11,7 +11,7 @@ cd "$root"
 packages=(
   g++ cmake make pkgconf
   libeigen3-dev libsundials-dev libgsl-dev libhdf5-dev hdf5-tools
-  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtoml11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtoml11-dev libxxhash-dev
   gnuplot-nox python3 python3-h5py
 )
 missing=()

@@ -1,27 +1,26 @@
 // Case resolution through `dem show`, hashing and running the missing cases (see case_cache.hpp).
 #include "siloscope/compare/case_cache.hpp"
 
+#include <xxhash.h>
+
 #include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "siloscope/dem/hdf5_file.hpp"
+#include "siloscope/dem/run_file.hpp"
+
 namespace siloscope::compare {
 namespace fs = std::filesystem;
 
-std::uint64_t fnv1a_64(std::string_view text) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
-std::string hex_key(std::uint64_t hash) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
+std::string content_hash(std::string_view text) {
+  const XXH128_hash_t hash = XXH3_128bits(text.data(), text.size());
+  char buffer[33];
+  std::snprintf(buffer, sizeof buffer, "%016llx%016llx",
+                static_cast<unsigned long long>(hash.high64),
+                static_cast<unsigned long long>(hash.low64));
   return buffer;
 }
 
@@ -98,18 +97,107 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
+// The resolved scenario as it decides a case's results: without its `threads` line (the thread
+// count does not change what a run computes) and with the cache directory's absolute path
+// replaced by "$CACHE" (a case started from a cached packing names its run file).
+// With `as_recorded`, also without comment lines (dem's header line and the case label are not
+// part of the scenario a run file records) and with a packing in any cache named by its case
+// folder only (a cache may have been moved since the run).
+std::string canonical_scenario(const std::string& toml, const fs::path& cache_dir,
+                               bool as_recorded) {
+  std::string root = cache_dir.string();
+  while (root.size() > 1 && root.back() == '/') root.pop_back();
+  std::istringstream in(toml);
+  std::string line, canonical;
+  while (std::getline(in, line)) {
+    if (line.rfind("threads", 0) == 0 && line.find('=') != std::string::npos) continue;
+    if (as_recorded && line.rfind('#', 0) == 0) continue;
+    for (auto pos = line.find(root); pos != std::string::npos; pos = line.find(root, pos))
+      line.replace(pos, root.size(), "$CACHE");
+    const std::string packing = "packing = \"", tail = "/run.h5\"";
+    if (as_recorded && line.rfind(packing, 0) == 0 && line.size() > packing.size() + tail.size() &&
+        line.compare(line.size() - tail.size(), tail.size(), tail) == 0) {
+      const fs::path run = line.substr(packing.size(), line.size() - packing.size() - 1);
+      line = packing + "$CACHE/" + run.parent_path().filename().string() + tail;
+    }
+    canonical += line;
+    canonical += '\n';
+  }
+  return canonical;
+}
+
+// "table.key = value" of the first line where two canonical scenarios differ, for each of them.
+std::pair<std::string, std::string> first_difference(const std::string& a, const std::string& b) {
+  std::istringstream in_a(a), in_b(b);
+  std::string line_a, line_b, table;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+    if (!more_a && !more_b) return {"", ""};
+    if (!more_a) line_a = "(nothing)";
+    if (!more_b) line_b = "(nothing)";
+    if (line_a != line_b) {
+      auto name = [&](const std::string& l) {
+        return table.empty() || l.rfind('[', 0) == 0 || l == "(nothing)" ? l : table + "." + l;
+      };
+      return {name(line_a), name(line_b)};
+    }
+    if (line_a.rfind('[', 0) == 0) table = line_a.substr(1, line_a.find(']') - 1);
+  }
+}
+
+// The results revision in `dem show`'s header line ("# dem 0.1.0, results revision 2"), or -1.
+long results_revision_of(const std::string& toml) {
+  const std::string marker = "results revision ";
+  const auto header_end = toml.find('\n');
+  const auto pos = toml.find(marker);
+  if (pos == std::string::npos || pos > header_end) return -1;
+  return std::strtol(toml.c_str() + pos + marker.size(), nullptr, 10);
+}
+
 }  // namespace
+
+void CaseCache::check_run(const Case& c) const {
+  const std::string path = c.run_path().string();
+  const std::string remedy = "; remove it and run again (the case then reruns)";
+  std::string recorded;
+  long revision = -1;
+  try {
+    const dem::h5::File f = dem::h5::File::open_read(path);
+    recorded = f.read_string("/parameters/scenario_toml");
+    if (f.has_attribute("/h5md/creator", "results_revision"))
+      revision =
+          static_cast<long>(f.read_ints_attribute("/h5md/creator", "results_revision").at(0));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + " (case " + c.label + ") is not a readable run file (" +
+                             e.what() + ")" + remedy);
+  }
+  const long expected_revision = results_revision_of(c.toml);
+  if (expected_revision >= 0 && revision != expected_revision)
+    throw std::runtime_error(path + " is not the run of its case " + c.label +
+                             ": it was written by dem results revision " +
+                             std::to_string(revision) + ", the case is for revision " +
+                             std::to_string(expected_revision) + remedy);
+  const std::string run = canonical_scenario(recorded, cache_dir_, true);
+  const std::string wanted = canonical_scenario(c.toml, cache_dir_, true);
+  if (run != wanted) {
+    const auto [in_run, in_case] = first_difference(run, wanted);
+    throw std::runtime_error(path + " is not the run of its case " + c.label +
+                             ": its scenario has " + in_run + " where the case has " + in_case +
+                             remedy);
+  }
+}
 
 Case CaseCache::resolve(const CaseSpec& spec) const {
   Case c;
   c.label = spec.label;
   // A spec resolved before by the same dem and base is looked up instead of asking `dem show`.
-  const fs::path memo = cache_dir_ / "resolved" /
-                        hex_key(fnv1a_64(spec_identity(dem_, base_scenario_, spec.sets)));
+  const fs::path memo =
+      cache_dir_ / "resolved" / content_hash(spec_identity(dem_, base_scenario_, spec.sets));
   if (fs::exists(memo)) {
     const std::string key = read_text(memo);
     const fs::path scenario = cache_dir_ / key / "scenario.toml";
-    if (key.size() == 16 && fs::exists(scenario)) {
+    if (key.size() == 32 && fs::exists(scenario)) {
       c.key = key;
       c.dir = scenario.parent_path();
       c.toml = read_text(scenario);
@@ -118,18 +206,7 @@ Case CaseCache::resolve(const CaseSpec& spec) const {
     }
   }
   c.toml = show(spec.sets);
-  std::istringstream in(c.toml);
-  std::string line, canonical;
-  std::string root = cache_dir_.string();
-  while (root.size() > 1 && root.back() == '/') root.pop_back();
-  while (std::getline(in, line)) {
-    if (line.rfind("threads", 0) == 0 && line.find('=') != std::string::npos) continue;
-    for (auto pos = line.find(root); pos != std::string::npos; pos = line.find(root, pos))
-      line.replace(pos, root.size(), "$CACHE");
-    canonical += line;
-    canonical += '\n';
-  }
-  c.key = hex_key(fnv1a_64(canonical));
+  c.key = content_hash(canonical_scenario(c.toml, cache_dir_, false));
   c.dir = cache_dir_ / c.key;
   fs::create_directories(c.dir);
   if (!fs::exists(c.scenario_path())) {
@@ -152,12 +229,22 @@ std::size_t CaseCache::ensure(const std::vector<Case>& cases, const RunnerOption
   std::vector<Job> jobs;
   std::vector<const Case*> owners;
   std::set<std::string> seen;
+  // Every cached run file is checked before any run starts: a wrong one stops the sweep at once.
+  for (const Case& c : cases)
+    if (c.done() && seen.insert(c.key).second) check_run(c);
+  seen.clear();
   for (const Case& c : cases) {
     if (c.done() || !seen.insert(c.key).second) continue;
     // A case whose run was interrupted (a sweep stopped with Ctrl-C) has dem's checkpoint
     // beside its run file: it is continued, not started again (dem refuses to start afresh over
     // a run that can still be resumed).
-    const bool interrupted = fs::exists(c.run_path().string() + ".checkpoint");
+    const std::string run = c.run_path().string();
+    const bool interrupted = fs::exists(dem::checkpoint_path_for(run));
+    // dem writes a run's sidecars after its run file, so sidecars without their run file are
+    // left from a run file that was removed; stale, and dem would refuse to overwrite them.
+    if (!interrupted)
+      for (const char* extension : {".xdmf", ".dump"})
+        fs::remove(dem::sidecar_path(run, extension));
     std::vector<std::string> argv =
         interrupted ? std::vector<std::string>{dem_, "resume", c.run_path().string(), "--threads", "1"}
                     : std::vector<std::string>{dem_, "run", c.scenario_path().string(), "--out",
@@ -170,7 +257,10 @@ std::size_t CaseCache::ensure(const std::vector<Case>& cases, const RunnerOption
   std::string failures;
   std::size_t failed = 0;
   for (std::size_t i = 0; i < results.size(); ++i) {
-    if (results[i].exit_code == 0 && owners[i]->done()) continue;
+    if (results[i].exit_code == 0 && owners[i]->done()) {
+      check_run(*owners[i]);
+      continue;
+    }
     ++failed;
     if (failed <= 3) {
       const std::string last = last_line_of(owners[i]->log_path().string());

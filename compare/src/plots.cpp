@@ -338,8 +338,8 @@ PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& row
     return outcome;
   }
   // Unchanged inputs and every image present: nothing to render.
-  const fs::path stamp = dir / "inputs.fnv";
-  const std::string hash = hex_key(fnv1a_64(files.inputs + terminal));
+  const fs::path stamp = dir / "inputs.hash";
+  const std::string hash = content_hash(files.inputs + terminal);
   bool current = fs::exists(stamp);
   if (current) {
     std::ifstream in(stamp);

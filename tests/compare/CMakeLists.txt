@@ -11,7 +11,11 @@ add_executable(compare_tests
   sweep_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE Siloscope::compare GTest::gtest_main)
+# The fake dem's run files: what identifies a run, nothing simulated.
+add_executable(fake_run_file fake_run_file.cpp)
+target_link_libraries(fake_run_file PRIVATE Siloscope::dem)
 target_compile_definitions(compare_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>"
-                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>")
-add_dependencies(compare_tests dem compare)
+                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>"
+                           SILOSCOPE_FAKE_RUN_FILE="$<TARGET_FILE:fake_run_file>")
+add_dependencies(compare_tests dem compare fake_run_file)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

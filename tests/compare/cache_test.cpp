@@ -46,9 +46,10 @@ class Cache : public ::testing::Test {
 
 }  // namespace
 
-TEST(CaseKey, FnvOfKnownStrings) {
-  EXPECT_EQ(sc::fnv1a_64(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(sc::hex_key(sc::fnv1a_64("a")), "af63dc4c8601ec8c");
+TEST(CaseKey, IsXxh3With128Bits) {
+  // The values `xxhsum -H2` prints for "" and "a".
+  EXPECT_EQ(sc::content_hash(""), "99aa06d3014798d86001c324468d497f");
+  EXPECT_EQ(sc::content_hash("a"), "a96faf705af16834e6c632b61e964e1f");
 }
 
 TEST_F(Cache, SecondIdenticalSweepStartsNoRun) {
@@ -109,6 +110,48 @@ TEST_F(Cache, InterruptedCaseIsResumedNotStartedAgain) {
   while (std::getline(log, line)) last = line;
   EXPECT_EQ(last.rfind("resume " + (dir / "run.h5").string(), 0), 0u) << last;
   EXPECT_TRUE(fs::exists(dir / "run.h5"));
+}
+
+TEST_F(Cache, RunFileOfAnotherCaseIsRefused) {
+  ASSERT_EQ(sweep(), 4u);
+  // The run file of mu_w = 0.2 copied into a mu_w = 0.4 case.
+  const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
+  const sc::SweepPlan plan = sc::plan_sweep(cache, options_);
+  const sc::Case low = cache.resolve(plan.points[0].seeds[0]);
+  const sc::Case high = cache.resolve(plan.points[1].seeds[0]);
+  ASSERT_EQ(plan.points[1].mu_w, 0.4);
+  fs::copy_file(low.run_path(), high.run_path(), fs::copy_options::overwrite_existing);
+  try {
+    sweep();
+    FAIL() << "the run file of mu_w = 0.2 was taken for the mu_w = 0.4 case";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(high.run_path().string() + " is not the run of its case " + high.label +
+                        ": its scenario has walls.mu_cylinder = 0.20000000000000001 where the "
+                        "case has walls.mu_cylinder = 0.40000000000000002"),
+              std::string::npos)
+        << what;
+  }
+  EXPECT_EQ(runs(), 4u) << "a wrong run file stops the sweep before any run";
+  EXPECT_TRUE(fs::exists(high.run_path())) << "and is left for the user to remove";
+  fs::remove(high.run_path());
+  EXPECT_EQ(sweep(), 1u);
+}
+
+TEST_F(Cache, UnreadableRunFileIsRefused) {
+  ASSERT_EQ(sweep(), 4u);
+  const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
+  const sc::Case c = cache.resolve(sc::plan_sweep(cache, options_).points[0].seeds[1]);
+  std::ofstream(c.run_path()) << "not a run file";
+  try {
+    sweep();
+    FAIL() << "a text file was taken for a run file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(c.run_path().string() + " (case " + c.label +
+                                         ") is not a readable run file"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(Cache, FailedRunNamesTheCaseAndItsLog) {
@@ -196,4 +239,33 @@ TEST_F(Cache, BeforeMotionCaseAtThePackingFrictionIsThePacking) {
   options_.before_motion = true;
   options_.packing = sc::PackingMode::automatic;  // own pours, no motion stage
   EXPECT_EQ(sweep(), 0u);
+}
+
+TEST(CacheWithRealDem, DeletedRunFileRerunsOverItsStaleSidecars) {
+  const fs::path dir = sc::testing::scratch_dir("sidecars");
+  const fs::path base = dir / "base.toml";
+  std::ofstream(base) << sc::default_base_scenario();
+  const sc::CaseCache cache(dir / "cases", sc::testing::real_dem(), base);
+  sc::SweepOptions options;
+  options.mu_w = {0.5};
+  options.seeds = 1;
+  options.radius_fixed = 2.0;
+  options.count_fixed = 100;
+  options.packing = sc::PackingMode::own;
+  // A frame every tau gives the run its sidecars (run.xdmf, run.dump).
+  options.dem_sets = {"motion.wall=none", "settle.max_time=2", "time.dt=4e-4",
+                      "output.frame_interval=1"};
+  ASSERT_EQ(sc::run_sweep(cache, options, {1, false, "runs"}).started, 1u);
+  const sc::Case c = cache.resolve(sc::plan_sweep(cache, options).points[0].seeds[0]);
+  const fs::path xdmf = dir / "cases" / c.key / "run.xdmf";
+  ASSERT_TRUE(fs::exists(xdmf));
+  ASSERT_TRUE(fs::exists(dir / "cases" / c.key / "run.dump"));
+  fs::remove(c.run_path());
+  std::ofstream(xdmf, std::ios::app) << "<!-- stale -->\n";
+  EXPECT_EQ(sc::run_sweep(cache, options, {1, false, "runs"}).started, 1u);
+  EXPECT_TRUE(fs::exists(c.run_path()));
+  std::ifstream in(xdmf);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("stale"), std::string::npos) << "the sidecar is the new run's";
+  fs::remove_all(dir);
 }

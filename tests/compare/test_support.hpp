@@ -34,9 +34,10 @@ inline std::filesystem::path write_recording_dem(const std::filesystem::path& di
 }
 
 // A dem stand-in: `show` and `keys` go to the real dem; `run` appends its arguments to `log`,
-// fails (exit 3) for a scenario with settle.max_time = 13, and otherwise writes a placeholder
-// run file through a temporary name, as dem does; `resume RUN` logs too, writes RUN and removes
-// its checkpoint.
+// fails (exit 3) for a scenario with settle.max_time = 13, and otherwise writes a run file that
+// holds only the scenario and results revision (fake_run_file) through a temporary name, as dem
+// does; `resume RUN` logs too, writes RUN (of the scenario.toml beside it) and removes its
+// checkpoint.
 inline std::filesystem::path write_fake_dem(const std::filesystem::path& dir,
                                             const std::filesystem::path& log) {
   const auto path = dir / "fake-dem";
@@ -45,13 +46,17 @@ inline std::filesystem::path write_fake_dem(const std::filesystem::path& dir,
       << "case \"$1\" in\n"
       << "  run)\n"
       << "    echo \"$@\" >> '" << log.string() << "'\n"
-      << "    if grep -q 'max_time = 13' \"$2\"; then echo 'dem: error: refused by the fake' >&2; exit 3; fi\n"
-      << "    out=''\n"
+      << "    if grep -q 'max_time = 13' \"$2\"; then echo 'dem: error: refused by the fake' >&2; "
+         "exit 3; fi\n"
+      << "    scenario=\"$2\"; out=''\n"
       << "    while [ $# -gt 0 ]; do if [ \"$1\" = --out ]; then out=\"$2\"; fi; shift; done\n"
-      << "    printf fake > \"$out.tmp\" && mv \"$out.tmp\" \"$out\" ;;\n"
+      << "    '" << SILOSCOPE_FAKE_RUN_FILE
+      << "' \"$scenario\" \"$out.tmp\" && mv \"$out.tmp\" \"$out\" ;;\n"
       << "  resume)\n"
       << "    echo \"$@\" >> '" << log.string() << "'\n"
-      << "    printf fake > \"$2.tmp\" && mv \"$2.tmp\" \"$2\" && rm -f \"$2.checkpoint\" ;;\n"
+      << "    '" << SILOSCOPE_FAKE_RUN_FILE
+      << "' \"$(dirname \"$2\")/scenario.toml\" \"$2.tmp\" && mv \"$2.tmp\" \"$2\" && rm -f "
+         "\"$2.checkpoint\" ;;\n"
       << "  *) exec '" << real_dem() << "' \"$@\" ;;\n"
       << "esac\n";
   out.close();

@@ -1,8 +1,10 @@
 // Content-addressed cache of DEM cases: a case is a fully resolved scenario (`dem show`), its key
-// the FNV-1a 64 hash of that text, its home CACHE/<key>/{scenario.toml, run.h5, dem.log}
+// the XXH3 128-bit hash of that text, its home CACHE/<key>/{scenario.toml, run.h5, dem.log}
 // (CACHE is RESULTS/cases unless given).
 // A run.h5 that exists is complete (dem writes it to a temporary name and renames it), so a
-// second identical sweep starts no run and an interrupted one resumes where it stopped.
+// second identical sweep starts no run and an interrupted one resumes where it stopped. A run
+// file records the scenario it ran (/parameters/scenario_toml); it is used only when that is
+// the case's.
 #pragma once
 
 #include <cstdint>
@@ -15,9 +17,8 @@
 
 namespace siloscope::compare {
 
-// FNV-1a, 64 bit (Fowler, Noll, Vo); its hex form is the case key.
-std::uint64_t fnv1a_64(std::string_view text);
-std::string hex_key(std::uint64_t hash);
+// XXH3 128-bit hash (xxHash) of text as 32 hex digits: the case key, and the plots' inputs stamp.
+std::string content_hash(std::string_view text);
 
 // One DEM case before resolution: `dem show BASE --set s` for every s in sets (later ones win).
 struct CaseSpec {
@@ -57,9 +58,16 @@ class CaseCache {
   // True if `dem keys` lists the key (e.g. "initial.packing").
   bool dem_has_key(const std::string& key) const;
 
-  // Runs (`dem run scenario.toml --out run.h5 --threads 1`) every case whose run.h5 is missing,
-  // each case once even if listed twice, options.parallel at a time. Returns how many DEM runs
-  // it started. Throws std::runtime_error naming every failed case and its log.
+  // Throws std::runtime_error naming the file, the case and the first differing key unless the
+  // case's run.h5 records the case's resolved scenario (apart from `threads` and where the cache
+  // lies) and dem results revision.
+  void check_run(const Case& c) const;
+
+  // Checks every existing run.h5 (check_run) before it starts any run, then runs (`dem run
+  // scenario.toml --out run.h5 --threads 1`, or `dem resume` where a checkpoint is left) every
+  // case whose run.h5 is missing, each case once even if listed twice, options.parallel at a
+  // time; the sidecars (run.xdmf, run.dump) of a missing run file are removed first. Returns how
+  // many DEM runs it started. Throws std::runtime_error naming every failed case and its log.
   std::size_t ensure(const std::vector<Case>& cases, const RunnerOptions& options) const;
 
  private:
