@@ -263,6 +263,9 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof line, "%.1f s", wall);
     status("wrote " + (dir / "table.{md,csv,json}").string() + ", " + (dir / "summary.h5").string() +
            (no_plots ? "" : ", " + (dir / "plots").string() + "/*.png") + " in " + line);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "compare: %s\n", e.what());
+    return 128 + e.signal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "compare: error: %s\n", e.what());
     return 1;

@@ -1,14 +1,16 @@
-// posix_spawn job pool and command capture (see job_runner.hpp).
+// Job pool (fork/exec, children ended with the runner) and command capture (see job_runner.hpp).
 #include "siloscope/compare/job_runner.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -53,6 +55,94 @@ pid_t spawn(const std::vector<std::string>& argv, FileActions& actions, const st
     throw std::runtime_error(label + ": cannot start '" + argv[0] + "': " + std::strerror(rc) +
                              " (give the path of the executable, e.g. --dem build/bin/dem)");
   return pid;
+}
+
+// The signal that asked the runner to stop (SIGINT or SIGTERM), 0 while none has.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void note_stop(int signal) { stop_signal = signal; }
+
+// SIGINT and SIGTERM noted instead of ending the process while jobs run; the previous handlers
+// come back when the pool is done.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction action = {};
+    action.sa_handler = note_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ = {}, old_term_ = {};
+};
+
+// Starts one job: stdout and stderr to its log, stdin from /dev/null, in its working directory.
+// The child gets SIGTERM when the runner dies (PR_SET_PDEATHSIG: a SIGKILLed compare leaves no
+// dem running; dem answers SIGTERM with a checkpoint). fork/exec rather than posix_spawn, which
+// cannot set that; a pipe closed on exec brings back why the child could not start.
+pid_t start_job(const Job& job) {
+  if (job.argv.empty()) throw std::runtime_error(job.label + ": empty command");
+  std::vector<char*> args = c_argv(job.argv);
+  const std::string log = job.log_path.empty() ? "/dev/null" : job.log_path;
+  int report[2];
+  if (pipe2(report, O_CLOEXEC) != 0)
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    const int e = errno;
+    close(report[0]);
+    close(report[1]);
+    throw std::runtime_error(job.label + ": fork: " + std::strerror(e));
+  }
+  if (pid == 0) {
+    // Only async-signal-safe calls between fork and exec. stage 0: the log, 1: the rest.
+    int failure[2] = {0, 0};
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);  // the runner died before the line above
+    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int in = open("/dev/null", O_RDONLY);
+    if (out < 0 || in < 0) {
+      failure[1] = errno;
+    } else if (dup2(out, STDOUT_FILENO) < 0 || dup2(out, STDERR_FILENO) < 0 ||
+               dup2(in, STDIN_FILENO) < 0 ||
+               (!job.working_directory.empty() && chdir(job.working_directory.c_str()) != 0)) {
+      failure[0] = 1;
+      failure[1] = errno;
+    } else {
+      execvp(args[0], args.data());
+      failure[0] = 2;
+      failure[1] = errno;
+    }
+    [[maybe_unused]] const ssize_t n = write(report[1], failure, sizeof failure);
+    _exit(127);
+  }
+  close(report[1]);
+  int failure[2] = {0, 0};
+  ssize_t n;
+  while ((n = read(report[0], failure, sizeof failure)) < 0 && errno == EINTR) {
+  }
+  close(report[0]);
+  if (n <= 0) return pid;  // exec succeeded: the pipe closed with nothing written
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (failure[0] == 2)
+    throw std::runtime_error(job.label + ": cannot start '" + job.argv[0] +
+                             "': " + std::strerror(failure[1]) +
+                             " (give the path of the executable, e.g. --dem build/bin/dem)");
+  throw std::runtime_error(
+      job.label + ": cannot " +
+      (failure[0] == 0 ? "write its log " + log : "set up its output and directory") + ": " +
+      std::strerror(failure[1]));
 }
 
 int decode(int status) {
@@ -109,20 +199,29 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const RunnerOption
     std::fflush(stderr);
   };
 
+  const StopSignals signals;
+  // Forwards a stop signal to every running job, waits for all of them (dem writes its
+  // checkpoint and exits) and throws Interrupted; jobs not started yet are not started.
+  auto stop = [&]() {
+    int forwarded = 0;
+    while (!running.empty()) {
+      if (stop_signal != forwarded) {
+        forwarded = stop_signal;
+        for (const Running& r : running) kill(r.pid, forwarded);
+      }
+      int status = 0;
+      if (waitpid(running.back().pid, &status, 0) == running.back().pid || errno != EINTR)
+        running.pop_back();
+    }
+    if (options.progress) std::fputc('\n', stderr);
+    throw Interrupted(forwarded, done, jobs.size());
+  };
   while (done < jobs.size()) {
+    if (stop_signal != 0) stop();
     while (running.size() < parallel && next < jobs.size()) {
-      const Job& job = jobs[next];
-      FileActions actions;
-      const std::string log = job.log_path.empty() ? "/dev/null" : job.log_path;
-      posix_spawn_file_actions_addopen(actions.get(), STDOUT_FILENO, log.c_str(),
-                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(actions.get(), STDOUT_FILENO, STDERR_FILENO);
-      posix_spawn_file_actions_addopen(actions.get(), STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-      if (!job.working_directory.empty())
-        posix_spawn_file_actions_addchdir_np(actions.get(), job.working_directory.c_str());
       pid_t pid = -1;
       try {
-        pid = spawn(job.argv, actions, job.label);
+        pid = start_job(jobs[next]);
       } catch (...) {
         // Leave no child behind: wait for the ones already running, then report.
         for (const Running& r : running) {
@@ -136,6 +235,7 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const RunnerOption
       running.push_back({pid, next, Clock::now()});
       ++next;
     }
+    if (stop_signal != 0) stop();
     draw(false);
     bool reaped = false;
     for (std::size_t i = 0; i < running.size();) {
@@ -157,6 +257,24 @@ std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const RunnerOption
   draw(true);
   return results;
 }
+
+std::string signal_name(int signal) {
+  switch (signal) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return "signal " + std::to_string(signal);
+  }
+}
+
+Interrupted::Interrupted(int signal, std::size_t done, std::size_t total)
+    : std::runtime_error("stopped by " + signal_name(signal) + " with " + std::to_string(done) +
+                         " of " + std::to_string(total) +
+                         " runs done; the running ones were stopped and wrote their checkpoints, "
+                         "the same command continues them"),
+      signal(signal) {}
 
 CommandOutput capture(const std::vector<std::string>& argv) {
   int out_pipe[2], err_pipe[2];

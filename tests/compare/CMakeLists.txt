@@ -4,6 +4,7 @@ add_executable(compare_tests
   bound_transform_test.cpp
   cache_test.cpp
   cli_test.cpp
+  signal_test.cpp
   coverage_test.cpp
   fit_test.cpp
   range_test.cpp

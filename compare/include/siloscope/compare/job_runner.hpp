@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,9 +28,21 @@ struct RunnerOptions {
   std::string noun = "runs";
 };
 
-// Starts every job (posix_spawn), never more than options.parallel at once, and waits for all of
-// them; a failing job does not stop the others. Throws std::runtime_error if a job cannot be
-// started at all (missing executable, unwritable log).
+// run_jobs was stopped by SIGINT or SIGTERM; its message says how far it got. A CLI exits with
+// 128 + signal.
+struct Interrupted : std::runtime_error {
+  Interrupted(int signal, std::size_t done, std::size_t total);
+  int signal;
+};
+
+// Starts every job, never more than options.parallel at once, and waits for all of them; a
+// failing job does not stop the others. Throws std::runtime_error if a job cannot be started at
+// all (missing executable, unwritable log).
+// The jobs end with the runner: SIGINT or SIGTERM to the process while run_jobs runs is
+// forwarded to every running job, run_jobs waits for them (dem writes its checkpoint) and throws
+// Interrupted; a runner killed outright (SIGKILL) takes them along, each getting SIGTERM
+// (PR_SET_PDEATHSIG of the calling thread). Jobs share the caller's process group, so Ctrl-C in
+// a terminal reaches them directly too.
 std::vector<JobResult> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& options);
 
 // True when a progress line is wanted: stderr is a terminal and the CI environment variable is
