@@ -6,6 +6,7 @@ add_executable(compare_tests
   cli_test.cpp
   signal_test.cpp
   coverage_test.cpp
+  fault_test.cpp
   fit_test.cpp
   range_test.cpp
   statistics_test.cpp
