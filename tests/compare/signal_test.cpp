@@ -62,8 +62,8 @@ class CompareSignals : public ::testing::Test {
     fs::permissions(dem_, fs::perms::owner_all);
   }
   void TearDown() override {
-    for (pid_t p : pids_in(started_))
-      if (alive(p)) kill(p, SIGKILL);  // only on failure: what the old compare left running
+    for (pid_t p : seen_)
+      if (alive(p)) kill(p, SIGKILL);  // only on failure: what a compare left running
     fs::remove_all(dir_);
   }
 
@@ -99,12 +99,14 @@ class CompareSignals : public ::testing::Test {
     return pid;
   }
   // Waits until both fake dems have started.
-  std::vector<pid_t> wait_for_dems() const {
+  std::vector<pid_t> wait_for_dems() {
     for (auto until = std::chrono::steady_clock::now() + 60s;
          std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(20ms))
-      if (pids_in(started_).size() == 2) return pids_in(started_);
-    ADD_FAILURE() << "the dems did not start";
-    return pids_in(started_);
+      if (pids_in(started_).size() == 2) break;
+    const std::vector<pid_t> pids = pids_in(started_);
+    if (pids.size() != 2) ADD_FAILURE() << "the dems did not start";
+    seen_.insert(seen_.end(), pids.begin(), pids.end());
+    return pids;
   }
   std::string err() const {
     std::ifstream in(dir_ / "err");
@@ -112,6 +114,7 @@ class CompareSignals : public ::testing::Test {
   }
 
   fs::path dir_, started_, stopped_, dem_;
+  std::vector<pid_t> seen_;  // every fake dem started, for the clean-up
 };
 
 }  // namespace
