@@ -4,7 +4,10 @@
 add_executable(compare_tests
   bound_transform_test.cpp
   cache_test.cpp
+  cli_test.cpp
+  signal_test.cpp
   coverage_test.cpp
+  fault_test.cpp
   fit_test.cpp
   profile_file_test.cpp
   range_test.cpp
@@ -13,10 +16,15 @@ add_executable(compare_tests
   sweep_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE Siloscope::compare GTest::gtest_main)
+# The fake dem's run files: what identifies a run, nothing simulated.
+add_executable(fake_run_file fake_run_file.cpp)
+target_link_libraries(fake_run_file PRIVATE Siloscope::dem)
 target_compile_definitions(compare_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>"
+                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>"
+                           SILOSCOPE_FAKE_RUN_FILE="$<TARGET_FILE:fake_run_file>"
                            SILOSCOPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
                            SILOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(compare_tests dem)
+add_dependencies(compare_tests dem compare fake_run_file)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # slurm_tests: compare --executor slurm through a real Slurm (scripts/slurm-local.sh); the tests

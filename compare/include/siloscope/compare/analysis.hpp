@@ -36,10 +36,8 @@ struct VerdictRule {
   // tolerance * one_seed_factor, else undecided.
   double one_seed_factor = 3.0;
   // Reported, not decisive: a chi2/dof above chi2_max is named in the reason (the misfit exceeds
-  // the seeds' errors); rms_max is unused (the tolerance took its place); a Vanel-Clement AIC
-  // gain above delta_aic is named in the reason.
+  // the seeds' errors); a Vanel-Clement AIC gain above delta_aic is named in the reason.
   double chi2_max = 3.0;
-  double rms_max = 0.05;
   double delta_aic = 10.0;
 };
 
