@@ -1,6 +1,8 @@
 // chi2, relative deviations and Gaussian-likelihood AIC/BIC (formulas in statistics.hpp).
 #include "siloscope/compare/statistics.hpp"
 
+#include <gsl/gsl_cdf.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -86,12 +88,14 @@ BootstrapInterval bootstrap_interval(double observed, std::span<const double> re
     throw std::invalid_argument("bootstrap_interval: confidence must be in (0, 1)");
   const double nd = static_cast<double>(n);
   const double s = std::sqrt(nd / (nd - 1.0));
+  const double tail = 0.5 * (1.0 + confidence);
+  const double t = gsl_cdf_tdist_Pinv(tail, nd - 1.0) / gsl_cdf_ugaussian_Pinv(tail);
   double mean = 0.0;
   for (double v : resampled) mean += v / static_cast<double>(resampled.size());
   const double corrected = bias_correct ? observed - s * s * (mean - observed) : observed;
   BootstrapInterval out;
   out.plausible.reserve(resampled.size());
-  for (double v : resampled) out.plausible.push_back(corrected - s * (v - mean));
+  for (double v : resampled) out.plausible.push_back(corrected - s * t * (v - mean));
   std::vector<double> sorted = out.plausible;
   std::sort(sorted.begin(), sorted.end());
   // Quantile by linear interpolation between order statistics (type 7).

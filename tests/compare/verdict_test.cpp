@@ -281,14 +281,21 @@ TEST(Statistics, LagOneAutocorrelation) {
 }
 
 TEST(Statistics, BootstrapIntervalReflectsAndWidens) {
-  // Two seeds: s = sqrt(2). Resamples 1, 2, 3 around their mean 2, observed 2: no bias, the
-  // plausible values 2 - sqrt(2) (v - 2).
+  // Two seeds: s = sqrt(2), and the Student-t factor of 1 degree of freedom, whose quantile is
+  // the Cauchy distribution's, tan(pi (p - 1/2)), over the normal one: at 90%, tan(0.45 pi) /
+  // 1.6448536269514722 = 3.838. Resamples 1, 2, 3 around their mean 2, observed 2: no bias, the
+  // plausible values 2 - sqrt(2) 3.838 (v - 2).
   const std::vector<double> v = {1.0, 2.0, 3.0};
-  const sc::BootstrapInterval b = sc::bootstrap_interval(2.0, v, 2, 0.999, true);
+  const double widen = std::sqrt(2.0) * std::tan(0.45 * M_PI) / 1.6448536269514722;
+  const sc::BootstrapInterval b = sc::bootstrap_interval(2.0, v, 2, 0.9, true);
   EXPECT_DOUBLE_EQ(b.interval.value, 2.0);
-  EXPECT_NEAR(b.plausible[0], 2.0 + std::sqrt(2.0), 1e-12);
-  EXPECT_NEAR(b.interval.high, 2.0 + std::sqrt(2.0), 0.01);
-  EXPECT_NEAR(b.interval.low, 2.0 - std::sqrt(2.0), 0.01);
+  EXPECT_NEAR(b.plausible[0], 2.0 + widen, 1e-9);
+  EXPECT_NEAR(b.plausible[2], 2.0 - widen, 1e-9);
+  EXPECT_NEAR(b.interval.high, 2.0 + 0.9 * widen, 1e-9);  // type-7 quantile of 3 values at 0.95
+  EXPECT_NEAR(b.interval.low, 2.0 - 0.9 * widen, 1e-9);
+  // Ten seeds: t_9(0.95) = 1.8331129326536335, so the factor is sqrt(10/9) 1.8331 / 1.6449.
+  const sc::BootstrapInterval ten = sc::bootstrap_interval(2.0, v, 10, 0.9, false);
+  EXPECT_NEAR(ten.plausible[0], 2.0 + std::sqrt(10.0 / 9.0) * 1.8331129326536335 / 1.6448536269514722, 1e-9);
   // Resamples above the estimate by 1 on average: the estimate moves down by s^2 = 2.
   const std::vector<double> up = {2.0, 3.0, 4.0};
   EXPECT_NEAR(sc::bootstrap_interval(2.0, up, 2, 0.9, true).interval.value, 0.0, 1e-12);

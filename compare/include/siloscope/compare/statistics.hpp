@@ -64,9 +64,12 @@ struct Interval {
 // estimate from all n seeds; resampled: the same estimate from each resample. The spread of the
 // resamples is widened by s = sqrt(n / (n - 1)) (a bootstrap over n seeds underestimates the
 // variance by (n - 1) / n); with bias_correct the estimate is moved by s^2 (mean - observed),
-// the bias the resamples show. plausible[b] = corrected - s (resampled[b] - mean) are the values
-// the truth may have (the basic bootstrap's reflection); the interval is their
-// (1 -/+ confidence) / 2 quantiles. Throws std::invalid_argument for n < 2 or no resample.
+// the bias the resamples show. plausible[b] = corrected - s t (resampled[b] - mean) are the values
+// the truth may have (the basic bootstrap's reflection), with t = t_{n-1} / z, the Student-t
+// quantile of n - 1 degrees of freedom over the normal one at (1 + confidence) / 2: a mean of
+// few seeds is uncertain by more than their scatter shows (t = 3.84 at 2 seeds, 1.78 at 3, 1.30
+// at 5, 1.11 at 10, for 90%). The interval is their (1 -/+ confidence) / 2 quantiles. Throws
+// std::invalid_argument for n < 2 or no resample.
 struct BootstrapInterval {
   Interval interval;
   std::vector<double> plausible;
