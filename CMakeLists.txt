@@ -16,6 +16,25 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(SILOSCOPE_NATIVE)
   add_compile_options(-march=native)
 endif()
+# AddressSanitizer and UndefinedBehaviorSanitizer over the whole suite (scripts/setup.sh sanitize,
+# its own build folder). Every UB report is fatal, so a finding fails its test.
+option(SILOSCOPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SILOSCOPE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets (tests/fuzz, scripts/fuzz.sh): clang only, a build folder of their own. The
+# libraries get the fuzzer's coverage instrumentation and both sanitizers; the targets link
+# libFuzzer's main.
+option(SILOSCOPE_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(SILOSCOPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SILOSCOPE_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency is a Debian package found by its own CMake config or CMake's module.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -34,6 +53,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # libgomp and the C++ runtime linked into dem statically, like HDF5 above: of the shared ones a
 # process keeps ~1.2 MB resident (60 bytes per particle at N = 20000) for the parts it never calls.
 option(SILOSCOPE_STATIC_RUNTIME "Link libgomp, libstdc++ and libgcc into dem statically (less memory)" ON)
+# (Not under the sanitizers: their runtimes intercept the shared C++ runtime's allocations.)
+if(SILOSCOPE_SANITIZE OR SILOSCOPE_FUZZ)
+  set(SILOSCOPE_STATIC_RUNTIME OFF)
+endif()
 if(SILOSCOPE_STATIC_RUNTIME AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a
                   OUTPUT_VARIABLE siloscope_libgomp_static OUTPUT_STRIP_TRAILING_WHITESPACE)
@@ -53,6 +76,10 @@ add_subdirectory(compare)
 enable_testing()
 include(GoogleTest)
 add_subdirectory(tests)
-if(benchmark_FOUND)
+if(SILOSCOPE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+# (Benchmarks measure the release build: not built under the sanitizers or the fuzzer.)
+if(benchmark_FOUND AND NOT SILOSCOPE_SANITIZE AND NOT SILOSCOPE_FUZZ)
   add_subdirectory(bench)
 endif()

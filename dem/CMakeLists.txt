@@ -18,7 +18,9 @@ add_library(Siloscope::dem ALIAS siloscope_dem)
 # -ffp-contract=off: no fused multiply-add, so that every variant rounds as the scalar law does
 # and a run's bits do not depend on the CPU.
 set(siloscope_kernel_isas baseline)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+# (GCC only: the run-time choice asks __builtin_cpu_supports for "x86-64-v3" and "x86-64-v4",
+# which clang 14 does not know; clang builds, such as the fuzz targets', use the baseline kernel.)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND siloscope_kernel_isas avx2 avx512)
   target_compile_definitions(siloscope_dem PRIVATE SILOSCOPE_X86_KERNELS)
 endif()

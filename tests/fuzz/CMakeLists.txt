@@ -1,0 +1,11 @@
+# libFuzzer targets (SILOSCOPE_FUZZ, clang only; scripts/fuzz.sh builds and runs them). Each feeds
+# its input to one parser or reader and aborts on anything but a result or a std::exception (the
+# clean error every CLI turns into one line); the sanitizers catch the rest.
+foreach(target scenario range run_file packing)
+  add_executable(fuzz_${target} ${target}_fuzz.cpp)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_scenario PRIVATE Siloscope::dem)
+target_link_libraries(fuzz_range PRIVATE Siloscope::compare)
+target_link_libraries(fuzz_run_file PRIVATE Siloscope::dem)
+target_link_libraries(fuzz_packing PRIVATE Siloscope::dem)
