@@ -43,6 +43,7 @@ cmake --build build-fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" >build-fuzz
 # Huge allocations asked for by a corrupt file are refused (bad_alloc, a clean error) rather
 # than reported; everything else the sanitizers see is a crash.
 export ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1
+export LSAN_OPTIONS=suppressions=$root/tests/fuzz/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 for t in "${targets[@]}"; do

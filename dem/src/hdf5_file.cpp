@@ -1,6 +1,8 @@
 // RAII wrappers over the HDF5 C API (see hdf5_file.hpp).
 #include "siloscope/dem/hdf5_file.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
 #include <utility>
@@ -171,8 +173,14 @@ std::vector<T> read_dataset(const File& f, const std::string& name, hid_t type,
   const int rank = H5Sget_simple_extent_ndims(space.get());
   std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  // A corrupt file can claim any shape: the product must not wrap (H5Dread would then write past
+  // the buffer) and must fit in this machine's memory (else the allocation, not the file, fails).
   hsize_t total = 1;
-  for (hsize_t d : dims) total *= d;
+  const auto memory = static_cast<hsize_t>(::sysconf(_SC_PHYS_PAGES)) * static_cast<hsize_t>(::sysconf(_SC_PAGESIZE));
+  for (hsize_t d : dims)
+    if (__builtin_mul_overflow(total, d, &total) || total > memory / sizeof(T))
+      throw Error("HDF5: " + f.path() + ": dataset " + name +
+                  " claims more elements than this machine's memory holds (corrupt file?)");
   std::vector<T> out(total);
   if (total > 0)
     check(H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),

@@ -7,6 +7,9 @@ add_executable(dem_tests
   column_test.cpp
   restart_test.cpp
   measure_test.cpp
-  thread_balance_test.cpp)
+  thread_balance_test.cpp
+  fuzz_regression_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
+target_compile_definitions(dem_tests PRIVATE
+                           SILOSCOPE_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
