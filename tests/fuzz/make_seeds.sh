@@ -2,7 +2,8 @@
 # Writes the seed corpus of the fuzz targets into tests/fuzz/corpus/ (kept in the repository; run
 # once, then scripts/fuzz.sh grows it and scripts/fuzz.sh --merge keeps it minimal):
 #   tests/fuzz/make_seeds.sh [DEM]   (DEM: the dem executable, default build/bin/dem)
-# Run files and packings are tiny (a few beads), so that a mutation hits the layout, not the bulk.
+# Run files and packings are tiny (a few beads: 7 to 170 KB, mostly HDF5's own layout), so that a
+# mutation hits the layout, not the bulk.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 dem=$(realpath "${1:-$root/build/bin/dem}")
@@ -26,13 +27,14 @@ for r in 0.2..1.0 0.2..1.0:0.1 0.2,0.5 0.4 1..2:0.5 '0.25, 0.5 ,1e-1' 3..3; do
   printf '%s' "$r" >"$corpus/range/seed$((i++))"
 done
 
-# Run files: a finished run with frames and a moving wall, and the checkpoint of a stopped one.
-tiny=(--set particles.count=6 --set silo.radius=1.5 --set pour.volume_fraction=0.1
-      --set settle.max_time=0.2 --set settle.check_interval=0.1 --set output.interval=0.1
-      --set output.slab_thickness=2)
+# Run files: a finished run with a moving wall, and the checkpoint of a stopped one. A soft
+# contact (k_n = 2000, dt = 1e-3) keeps the runs to a few thousand steps.
+tiny=(--set particles.count=6 --set silo.radius=1.5 --set contact.k_n=2000 --set time.dt=1e-3
+      --set pour.volume_fraction=0.1 --set settle.max_time=0.3 --set settle.check_interval=0.1
+      --set output.interval=0.2 --set output.slab_thickness=2)
 cd "$work"
-CI=true "$dem" run "${tiny[@]}" --set motion.wall=cylinder --set motion.duration=0.1 \
-  --set output.frame_interval=0.1 --out finished.h5 >/dev/null
+CI=true "$dem" run "${tiny[@]}" --set motion.wall=cylinder --set motion.duration=0.2 \
+  --out finished.h5 >/dev/null
 CI=true "$dem" run "${tiny[@]}" --set settle.max_time=1 --set output.checkpoint_interval=0.1 \
   --stop-at 0.15 --out stopped.h5 >/dev/null || true
 cp finished.h5 "$corpus/run_file/finished.h5"
@@ -42,6 +44,7 @@ cp stopped.h5.checkpoint "$corpus/run_file/checkpoint.h5"
 # /particles/grains, as bench/lammps/packing_tool.py writes them), with and without mass and
 # velocities.
 cp finished.h5 "$corpus/packing/run_file.h5"
+# (Debian's python3: h5py is its package.)
 /usr/bin/python3 - "$corpus/packing" <<'PY'
 import sys, h5py, numpy as np
 out = sys.argv[1]
