@@ -64,7 +64,8 @@ std::vector<double> parse_range(std::string_view text, double default_step,
                                 shortest(b) + " below start " + shortest(a) +
                                 "); write a..b with a <= b");
   const double span = (b - a) / step;
-  const auto count = static_cast<long>(std::floor(span + 1e-9)) + 1;
+  // (Compared as a double first: a span of 1e300 steps, or an infinite one, has no long.)
+  const auto count = span < 100000.0 ? static_cast<long>(std::floor(span + 1e-9)) + 1 : 100001;
   if (count > 100000)
     throw std::invalid_argument(quote(option, text) + ": more than 100000 points; raise the step");
   for (long i = 0; i < count; ++i) values.push_back(a + static_cast<double>(i) * step);

@@ -46,3 +46,18 @@ TEST(Range, BadInputNamesTheOption) {
     EXPECT_NE(std::string(e.what()).find("no points"), std::string::npos) << e.what();
   }
 }
+
+// Found by the range fuzz target: a span of more steps than a long holds (1e300 of them, or an
+// infinite number) was cast to long before the 100000-point limit was checked; the cast is
+// undefined, and on x86 it gave a negative count, no values and a read before the vector.
+TEST(Range, SpanBeyondALongIsRefusedByTheLimit) {
+  for (const char* huge : {"0..144444444444444444444444444", "00..5004555555555555555525",
+                           "0..1e300:1e-300", "-1e308..1e308:1", "0..1:5e-324"}) {
+    try {
+      sc::parse_range(huge, 0.2, "--mu");
+      ADD_FAILURE() << "accepted '" << huge << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 100000 points"), std::string::npos) << e.what();
+    }
+  }
+}
