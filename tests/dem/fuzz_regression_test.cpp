@@ -22,7 +22,8 @@ TEST(FuzzRegression, PackingClaimingMoreThanMemoryIsRefused) {
     (void)read_final_state(regression("packing_huge_shape.h5"));
     FAIL() << "read a packing of 17 TB";
   } catch (const h5::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/particles/grains/position/value"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/particles/grains/position/value"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("corrupt file"), std::string::npos) << e.what();
   }
 }
