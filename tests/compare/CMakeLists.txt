@@ -32,6 +32,7 @@ gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_executable(slurm_tests slurm_test.cpp)
 target_link_libraries(slurm_tests PRIVATE Siloscope::compare GTest::gtest_main)
 target_compile_definitions(slurm_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TARGET_FILE:dem>"
-                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>")
-add_dependencies(slurm_tests dem compare)
+                           SILOSCOPE_COMPARE_EXECUTABLE="$<TARGET_FILE:compare>"
+                           SILOSCOPE_FAKE_RUN_FILE="$<TARGET_FILE:fake_run_file>")
+add_dependencies(slurm_tests dem compare fake_run_file)
 gtest_discover_tests(slurm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK slurm)

@@ -9,9 +9,11 @@ add_executable(dem_tests
   measure_test.cpp
   thread_balance_test.cpp
   import_test.cpp
-  validation_test.cpp)
+  validation_test.cpp
+  fuzz_regression_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
-target_compile_definitions(dem_tests PRIVATE SILOSCOPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(dem_tests PRIVATE SILOSCOPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                           SILOSCOPE_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The dem binary itself: exit codes, one-line errors, output files (dem_cli_test.sh).
