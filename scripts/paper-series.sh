@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 3's measurement series on compare's default small silo (R = 3 d, landry preset), 5 seeds
+# The paper's measurement series on compare's default small silo (R = 3 d, landry preset), 5 seeds
 # (SEEDS=3 for a quicker pass):
 #   1. mu_w series after wall motion (shared packing per seed, the paper's protocol), with the
 #      time series of M_app and the Coulomb shares through the motion (scripts/motion_series.py)
