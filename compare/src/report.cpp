@@ -229,6 +229,72 @@ std::string_view extension(Format format) {
   }
 }
 
+// Every number of a table row by name, as the JSON rows and the HDF5 summary's attributes give
+// them.
+std::vector<std::pair<const char*, double>> row_numbers(const Row& r, const PointResult& p) {
+  const CaseAnalysis& c = p.analysis;
+  return {
+      {"mu_w", r.mu_w},
+      {"d", r.d},
+      {"R_over_d", r.r_over_d},
+      {"seeds", r.seeds},
+      {"l_over_R", r.l_over_r},
+      {"l_over_R_err", r.l_over_r_err},
+      {"k", r.k},
+      {"k_err", r.k_err},
+      {"a", r.a},
+      {"a_err", r.a_err},
+      {"chi2dof_janssen", r.chi2_j},
+      {"chi2dof_vc", r.chi2_vc},
+      {"delta_aic", r.delta_aic},
+      {"rms_janssen", r.rms_j},
+      {"rms_vc", r.rms_vc},
+      {"max_rel_janssen", r.max_j},
+      {"k_jaky", r.k_jaky},
+      {"k_rankine_active", r.k_rankine},
+      {"k_walker", r.k_walker},
+      {"k_measured", r.k_meas},
+      {"wall_mobilisation", r.mobilisation},
+      {"wall_friction_ratio", r.friction_ratio},
+      {"m_app", r.m_app},
+      {"m_app_err", r.m_app_err},
+      {"m_fill", r.m_fill},
+      {"m_sat", r.m_sat},
+      {"m_sat_err", r.m_sat_err},
+      {"sigma_sat", r.sigma_sat},
+      {"sigma_sat_err", r.sigma_sat_err},
+      {"wall_coulomb_share", r.wall_share},
+      {"wall_coulomb_share_err", r.wall_share_err},
+      {"pair_coulomb_share", r.pair_share},
+      {"pair_coulomb_share_err", r.pair_share_err},
+      {"balance_rms", r.balance},
+      {"verdict_confidence", r.confidence},
+      {"deviation_rms", r.dev.value},
+      {"deviation_rms_low", r.dev.low},
+      {"deviation_rms_high", r.dev.high},
+      {"deviation_max", r.dev_max.value},
+      {"deviation_max_low", r.dev_max.low},
+      {"deviation_max_high", r.dev_max.high},
+      {"vc_deviation_rms", r.vc_dev.value},
+      {"vc_deviation_rms_low", r.vc_dev.low},
+      {"vc_deviation_rms_high", r.vc_dev.high},
+      {"zone_a", r.zone_a.value},
+      {"zone_a_low", r.zone_a.low},
+      {"zone_a_high", r.zone_a.high},
+      {"wall_friction_low", r.friction.low},
+      {"wall_friction_high", r.friction.high},
+      {"k_ratio", r.k_ratio.value},
+      {"k_ratio_low", r.k_ratio.low},
+      {"k_ratio_high", r.k_ratio.high},
+      {"residual_lag1", r.lag1},
+      {"seeds_to_decide", r.seeds_to_decide},
+      {"resamples", r.resamples},
+      {"z_surface", c.ensemble.z_surface * p.diameter},
+      {"phi_bulk", c.ensemble.phi_bulk},
+      {"h_min", c.window.h_min * p.diameter},
+      {"h_max", c.window.h_max * p.diameter}};
+}
+
 std::string format_table(const std::vector<PointResult>& points, const ReportContext& context,
                          Format format) {
   std::vector<Row> rows;
@@ -304,28 +370,7 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
     const Row& r = rows[i];
     const PointResult& p = points[i];
     out << (i ? "," : "") << "\n    {";
-    const std::pair<const char*, double> fields[] = {
-        {"mu_w", r.mu_w}, {"d", r.d}, {"R_over_d", r.r_over_d}, {"seeds", r.seeds},
-        {"l_over_R", r.l_over_r}, {"l_over_R_err", r.l_over_r_err}, {"k", r.k}, {"k_err", r.k_err},
-        {"a", r.a}, {"a_err", r.a_err}, {"chi2dof_janssen", r.chi2_j}, {"chi2dof_vc", r.chi2_vc},
-        {"delta_aic", r.delta_aic}, {"rms_janssen", r.rms_j}, {"rms_vc", r.rms_vc},
-        {"max_rel_janssen", r.max_j}, {"k_jaky", r.k_jaky}, {"k_rankine_active", r.k_rankine},
-        {"k_walker", r.k_walker}, {"k_measured", r.k_meas}, {"wall_mobilisation", r.mobilisation},
-        {"wall_friction_ratio", r.friction_ratio}, {"m_app", r.m_app}, {"m_app_err", r.m_app_err}, {"m_fill", r.m_fill}, {"m_sat", r.m_sat},
-        {"m_sat_err", r.m_sat_err}, {"sigma_sat", r.sigma_sat}, {"sigma_sat_err", r.sigma_sat_err},
-        {"wall_coulomb_share", r.wall_share}, {"wall_coulomb_share_err", r.wall_share_err},
-        {"pair_coulomb_share", r.pair_share}, {"pair_coulomb_share_err", r.pair_share_err},
-        {"balance_rms", r.balance}, {"verdict_confidence", r.confidence},
-        {"deviation_rms", r.dev.value}, {"deviation_rms_low", r.dev.low},
-        {"deviation_rms_high", r.dev.high}, {"deviation_max", r.dev_max.value},
-        {"deviation_max_low", r.dev_max.low}, {"deviation_max_high", r.dev_max.high},
-        {"vc_deviation_rms", r.vc_dev.value}, {"vc_deviation_rms_low", r.vc_dev.low},
-        {"vc_deviation_rms_high", r.vc_dev.high}, {"zone_a", r.zone_a.value},
-        {"zone_a_low", r.zone_a.low}, {"zone_a_high", r.zone_a.high},
-        {"wall_friction_low", r.friction.low}, {"wall_friction_high", r.friction.high},
-        {"k_ratio", r.k_ratio.value}, {"k_ratio_low", r.k_ratio.low},
-        {"k_ratio_high", r.k_ratio.high}, {"residual_lag1", r.lag1},
-        {"seeds_to_decide", r.seeds_to_decide}, {"resamples", r.resamples}};
+    const auto fields = row_numbers(r, p);
     for (const auto& [name, value] : fields) out << "\"" << name << "\": " << json_number(value) << ", ";
     const CaseAnalysis& c = p.analysis;
     out << "\"janssen_status\": " << json_string(c.janssen.status)
@@ -373,30 +418,7 @@ void write_summary(const std::filesystem::path& path, const std::vector<PointRes
       f.attribute(g, "weights", r.weights);
       f.attribute(g, "cases", p.case_keys.empty() ? std::vector<std::string>{""} : p.case_keys);
       f.attribute(g, "sources", c.ensemble.sources);
-      const std::pair<const char*, double> attrs[] = {
-          {"mu_w", r.mu_w}, {"d", r.d}, {"R_over_d", r.r_over_d}, {"seeds", r.seeds},
-          {"l_over_R", r.l_over_r}, {"l_over_R_err", r.l_over_r_err}, {"k", r.k},
-          {"k_err", r.k_err}, {"a", r.a}, {"a_err", r.a_err}, {"delta_aic", r.delta_aic},
-          {"k_jaky", r.k_jaky}, {"k_rankine_active", r.k_rankine}, {"k_walker", r.k_walker},
-          {"k_measured", r.k_meas}, {"wall_mobilisation", r.mobilisation},
-          {"wall_friction_ratio", r.friction_ratio}, {"m_app", r.m_app},
-          {"m_app_err", r.m_app_err}, {"m_fill", r.m_fill}, {"m_sat", r.m_sat},
-          {"m_sat_err", r.m_sat_err}, {"sigma_sat", r.sigma_sat}, {"sigma_sat_err", r.sigma_sat_err},
-          {"wall_coulomb_share", r.wall_share}, {"wall_coulomb_share_err", r.wall_share_err},
-          {"pair_coulomb_share", r.pair_share}, {"pair_coulomb_share_err", r.pair_share_err},
-          {"balance_rms", r.balance}, {"z_surface", c.ensemble.z_surface * p.diameter},
-          {"phi_bulk", c.ensemble.phi_bulk}, {"h_min", c.window.h_min * p.diameter},
-          {"h_max", c.window.h_max * p.diameter}, {"verdict_confidence", r.confidence},
-          {"deviation_rms", r.dev.value}, {"deviation_rms_low", r.dev.low},
-          {"deviation_rms_high", r.dev.high}, {"deviation_max", r.dev_max.value},
-          {"deviation_max_low", r.dev_max.low}, {"deviation_max_high", r.dev_max.high},
-          {"vc_deviation_rms", r.vc_dev.value}, {"vc_deviation_rms_low", r.vc_dev.low},
-          {"vc_deviation_rms_high", r.vc_dev.high}, {"zone_a", r.zone_a.value},
-          {"zone_a_low", r.zone_a.low}, {"zone_a_high", r.zone_a.high},
-          {"wall_friction_low", r.friction.low}, {"wall_friction_high", r.friction.high},
-          {"k_ratio", r.k_ratio.value}, {"k_ratio_low", r.k_ratio.low},
-          {"k_ratio_high", r.k_ratio.high}, {"residual_lag1", r.lag1},
-          {"seeds_to_decide", r.seeds_to_decide}, {"resamples", r.resamples}};
+      const auto attrs = row_numbers(r, p);
       for (const auto& [key, value] : attrs) f.attribute(g, key, value);
       // Profiles in the fixed unit: h x d, stress x d.
       auto scaled = [](std::vector<double> v, double s) {
