@@ -20,18 +20,8 @@ case "$seconds" in ''|*[!0-9]*) echo "usage: $0 [--merge] [SECONDS] [TARGET...]"
 
 packages=(clang libclang-rt-14-dev libomp-dev cmake make pkgconf libeigen3-dev libsundials-dev
           libgsl-dev libhdf5-dev libgtest-dev libgmock-dev libcli11-dev libtoml11-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing ${missing[*]}"
-  sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  "${sudo_cmd[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
-    "${missing[@]}" >/dev/null
-fi
+source "$root/scripts/install-missing.sh"
+install_missing fuzz "${packages[@]}"
 
 jobs=$(nproc 2>/dev/null || echo 2)
 mkdir -p build-fuzz
