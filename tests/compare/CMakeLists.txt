@@ -16,6 +16,7 @@ add_executable(compare_tests
   sweep_test.cpp
 )
 target_link_libraries(compare_tests PRIVATE Siloscope::compare GTest::gtest_main)
+target_include_directories(compare_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 # The fake dem's run files: what identifies a run, nothing simulated.
 add_executable(fake_run_file fake_run_file.cpp)
 target_link_libraries(fake_run_file PRIVATE Siloscope::dem)

@@ -2,6 +2,8 @@
 // (tests/data/lammps/make_profiles.sh), the CSV the Python example's.
 #include <gtest/gtest.h>
 
+#include "error_text.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,19 +17,11 @@
 #include "siloscope/compare/profile_file.hpp"
 
 using namespace siloscope::compare;
+using siloscope::testing::error_text;
 
 namespace {
 
 const std::string kLammps = SILOSCOPE_TEST_DATA_DIR "/lammps/";
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 std::string write_temp(const std::string& text) {
   const std::string path =
@@ -79,10 +73,10 @@ TEST(ProfileFile, MeanPerBeadIsScaledByTheChunkCount) {
 TEST(ProfileFile, LammpsFileNeedsRadiusAndAColumnThatExists) {
   ProfileFileOptions o = lammps_options();
   o.radius.reset();
-  EXPECT_NE(error_of([&] { read_profile_file(kLammps + "silo_seed1.profile", o); }).find("--radius"), std::string::npos);
+  EXPECT_NE(error_text([&] { read_profile_file(kLammps + "silo_seed1.profile", o); }).find("--radius"), std::string::npos);
   o = lammps_options();
   o.stress_column = "v_sxx";
-  EXPECT_NE(error_of([&] { read_profile_file(kLammps + "silo_seed1.profile", o); })
+  EXPECT_NE(error_text([&] { read_profile_file(kLammps + "silo_seed1.profile", o); })
                 .find("no column 'v_sxx' (its columns: Chunk, Coord1, Ncount, v_szz)"),
             std::string::npos);
 }
@@ -103,16 +97,16 @@ TEST(ProfileFile, CsvWithDepthsAndHeaderValues) {
 
 TEST(ProfileFile, CsvErrorsNameTheLineAndTheFix) {
   std::string path = write_temp("# radius = 3\nh,z,sigma_zz\n1,2,3\n");
-  EXPECT_NE(error_of([&] { read_profile_file(path, {}); }).find(path + ":2: the header must name exactly one of 'h'"),
+  EXPECT_NE(error_text([&] { read_profile_file(path, {}); }).find(path + ":2: the header must name exactly one of 'h'"),
             std::string::npos);
   path = write_temp("# radius = 3\nz,sigma_zz\n0.5,3\n1.5,x\n2.5,1\n");
-  EXPECT_NE(error_of([&] { read_profile_file(path, {}); }).find(path + ":4: 'x' is not a number"), std::string::npos);
+  EXPECT_NE(error_text([&] { read_profile_file(path, {}); }).find(path + ":4: 'x' is not a number"), std::string::npos);
   path = write_temp("# radius = 3\nz,sigma_zz\n0.5,3\n1.5,nan\n2.5,1\n");
-  EXPECT_NE(error_of([&] { read_profile_file(path, {}); }).find("'nan' is not finite"), std::string::npos);
+  EXPECT_NE(error_text([&] { read_profile_file(path, {}); }).find("'nan' is not finite"), std::string::npos);
   path = write_temp("z,sigma_zz\n0.5,3\n1.5,2\n2.5,1\n");
-  EXPECT_NE(error_of([&] { read_profile_file(path, {}); }).find("no silo radius"), std::string::npos);
+  EXPECT_NE(error_text([&] { read_profile_file(path, {}); }).find("no silo radius"), std::string::npos);
   path = write_temp("# radius = 3\nz,sigma_zz\n0.5,3\n2.5,2\n1.5,1\n");
-  EXPECT_NE(error_of([&] { read_profile_file(path, {}); }).find("z must increase"), std::string::npos);
+  EXPECT_NE(error_text([&] { read_profile_file(path, {}); }).find("z must increase"), std::string::npos);
   std::filesystem::remove(path);
 }
 
@@ -144,7 +138,7 @@ TEST(ProfileEnsemble, LammpsSeedsGiveTheRunsColumn) {
   EXPECT_GT(e.sigma_zz_se.at(10), 0.0);  // two seeds: error bars
   o.mu_w.reset();
   seeds = {read_profile_file(kLammps + "silo_seed1.profile", o)};
-  EXPECT_NE(error_of([&] { make_profile_ensemble(seeds, EnsembleOptions{}); }).find("--profile-mu-w"), std::string::npos);
+  EXPECT_NE(error_text([&] { make_profile_ensemble(seeds, EnsembleOptions{}); }).find("--profile-mu-w"), std::string::npos);
 }
 
 TEST(ProfileEnsemble, DepthFilesOfAJanssenColumnAreJudgedJanssen) {

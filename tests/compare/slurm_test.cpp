@@ -99,7 +99,7 @@ std::vector<fs::path> case_dirs(const fs::path& cache) {
   std::vector<fs::path> dirs;
   if (!fs::exists(cache)) return dirs;
   for (const auto& e : fs::directory_iterator(cache))
-    if (e.is_directory() && e.path().filename().string().size() == 16) dirs.push_back(e.path());
+    if (e.is_directory() && fs::exists(e.path() / "scenario.toml")) dirs.push_back(e.path());  // a case
   return dirs;
 }
 

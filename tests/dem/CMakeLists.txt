@@ -12,6 +12,7 @@ add_executable(dem_tests
   validation_test.cpp
   fuzz_regression_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
+target_include_directories(dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_compile_definitions(dem_tests PRIVATE SILOSCOPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
                            SILOSCOPE_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -3,6 +3,8 @@
 // readers are checked against each other, and the imported packing against a dem run.
 #include <gtest/gtest.h>
 
+#include "error_text.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "siloscope/dem/scenario.hpp"
 
 using namespace siloscope::dem;
+using siloscope::testing::error_text;
 namespace fs = std::filesystem;
 
 namespace {
@@ -25,15 +28,6 @@ const std::string kData = SILOSCOPE_TEST_DATA_DIR "/lammps/";
 std::string temp_path(const std::string& name) {
   return (fs::temp_directory_path() / ("siloscope_import_" + name + "_" + std::to_string(::getpid()) + ".h5"))
       .string();
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace
@@ -110,7 +104,7 @@ TEST(Import, BeadOutsideTheSiloIsRefusedByItsId) {
   }
   const std::string out = temp_path("outside");
   const std::string message =
-      error_of([&] { import_packing(p, {}, reach - 0.2, "packing.data", out, true); });
+      error_text([&] { import_packing(p, {}, reach - 0.2, "packing.data", out, true); });
   // Every bead beyond the narrow wall is refused; the first in id order is named.
   std::int64_t first_outside = -1;
   for (std::size_t i = 0; i < p.id.size() && first_outside < 0; ++i)
@@ -120,14 +114,14 @@ TEST(Import, BeadOutsideTheSiloIsRefusedByItsId) {
       << message << " (outermost bead id " << p.id[outer] << ")";
   EXPECT_FALSE(fs::exists(out));
   // The fixture's own silo, R = 3, holds every bead.
-  EXPECT_EQ(error_of([&] { import_packing(p, {}, 3.0, "packing.data", out, true); }), "");
+  EXPECT_EQ(error_text([&] { import_packing(p, {}, 3.0, "packing.data", out, true); }), "");
   fs::remove(out);
 }
 
 TEST(Import, BeadBelowTheFloorIsRefusedByItsId) {
   ForeignPacking p = read_foreign_packing(kData + "packing.data", PackingFormat::LammpsData);
   p.position[3].z() = 0.3;  // 0.2 d into the floor: deeper than a settled contact
-  const std::string message = error_of([&] { import_packing(p, {}, 3.0, "x", temp_path("floor"), true); });
+  const std::string message = error_text([&] { import_packing(p, {}, 3.0, "x", temp_path("floor"), true); });
   EXPECT_NE(message.find("bead id " + std::to_string(p.id[3]) + " lies below the floor"), std::string::npos)
       << message;
 }
@@ -165,7 +159,7 @@ TEST(Import, ExistingOutputIsKeptWithoutForce) {
   const std::string out = temp_path("exists");
   import_packing(p, {}, 3.0, "packing.data", out, true);
   const auto before = fs::last_write_time(out);
-  EXPECT_NE(error_of([&] { import_packing(p, {}, 3.0, "packing.data", out, false); }).find("--force"),
+  EXPECT_NE(error_text([&] { import_packing(p, {}, 3.0, "packing.data", out, false); }).find("--force"),
             std::string::npos);
   EXPECT_EQ(fs::last_write_time(out), before);
   fs::remove(out);
@@ -177,20 +171,20 @@ TEST(Import, MalformedFilesNameTheLine) {
     std::ofstream f(bad);
     f << "LAMMPS data file\n\n3 atoms\n1 atom types\n\nAtoms # sphere\n\n1 1 1 1.9 0 0 0.5\n2 1 1 1.9 x 0 1.5\n";
   }
-  EXPECT_NE(error_of([&] { read_foreign_packing(bad, PackingFormat::LammpsData); }).find(bad + ":9: 'x' is not a number"),
+  EXPECT_NE(error_text([&] { read_foreign_packing(bad, PackingFormat::LammpsData); }).find(bad + ":9: 'x' is not a number"),
             std::string::npos);
   {
     std::ofstream f(bad);
     f << "LAMMPS data file\n\n1 atoms\n\nAtoms # atomic\n\n1 1 0 0 0.5\n";
   }
-  EXPECT_NE(error_of([&] { read_foreign_packing(bad, PackingFormat::LammpsData); }).find("atom_style atomic"),
+  EXPECT_NE(error_text([&] { read_foreign_packing(bad, PackingFormat::LammpsData); }).find("atom_style atomic"),
             std::string::npos);
   {
     std::ofstream f(bad);
     f << "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
          "ITEM: ATOMS id x y z\n1 0 0 0.5\n2 0 0 1.5\n";
   }
-  EXPECT_NE(error_of([&] { read_foreign_packing(bad, PackingFormat::LiggghtsDump); }).find("neither 'radius' nor 'diameter'"),
+  EXPECT_NE(error_text([&] { read_foreign_packing(bad, PackingFormat::LiggghtsDump); }).find("neither 'radius' nor 'diameter'"),
             std::string::npos);
   fs::remove(bad);
 }
