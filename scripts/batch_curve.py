@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""M_app(M_fill) of a batch-filled column over seeds, both ways (issue 3, docs/physics.md Protocols).
+"""M_app(M_fill) of a batch-filled column over seeds, both ways (docs/physics.md, Protocols).
 
   batches:  (M_fill, M_app) recorded after each settled batch, /observables/batch_filling
   profile:  the final column's own curve, M_fill(h) = mass above depth h and

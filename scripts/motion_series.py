@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Time series through the wall motion of a compare sweep (issue 3, docs/physics.md Protocols).
+"""Time series through the wall motion of a compare sweep (docs/physics.md, Protocols).
 
 For every point of a compare results directory (its summary.h5 names the run files of the seeds),
 prints, sample by sample from the last sample before the wall starts (t = 0) through the motion

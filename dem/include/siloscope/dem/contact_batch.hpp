@@ -64,7 +64,7 @@ constexpr std::size_t contact_offset(std::size_t q) {
 // Contact histories (Delta s_t of i relative to j) in the same blocks of kContactBlock lanes,
 // component by component: contact c's at block c / kContactBlock, lane c % kContactBlock. A
 // contact list keeps them so from step to step, and the kernel reads and writes them in place
-// (issue 6: a history is not copied into the batch and back at every step).
+// (a history is not copied into the batch and back at every step).
 inline constexpr std::size_t kShearBlockSize = 3 * kContactBlock;  // doubles
 
 // `values` holding `size` copies of `value`; one that must grow gets a new array with the old one

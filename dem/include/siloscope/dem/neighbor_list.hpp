@@ -31,7 +31,7 @@ struct CellGrid {
 // sorted by j. The contact list holds the Verlet pairs closer than a_i + a_j + contact_skin when it
 // was last selected: row i's are contacts [contact_start[i], contact_end[i]), sorted by j, with
 // their partner, history and results. A pair outside it cannot touch before it is selected again
-// (Simulation selects again once the beads may have closed the gap: issue 6), so the force loop
+// (Simulation selects again once the beads may have closed the gap), so the force loop
 // and the gather skip the Verlet pairs open by more than contact_skin (about half of them in a
 // settled packing).
 //

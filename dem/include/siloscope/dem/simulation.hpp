@@ -154,7 +154,7 @@ class Simulation {
   // there. A bead farther than its radius plus the skin from the wall at the build cannot reach
   // it before then: it moves at most skin/2 before the next neighbour build, and the lists are
   // built again once the wall has moved skin/2. So the cylinder keeps records for the outer
-  // ring of beads, not for all of them (issue 6: 4 bytes per bead and wall instead of 49).
+  // ring of beads, not for all of them (4 bytes per bead and wall instead of 49).
   struct WallContactList {
     std::vector<std::int32_t> record_of;  // per bead: its record, or -1 (too far to touch)
     std::vector<std::uint32_t> bead;      // per record, ascending
