@@ -39,16 +39,21 @@ run_suite() {
   OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE ctest --test-dir "$1" --output-on-failure -j "$jobs" \
     ${2:+--exclude-regex "$2"}
 }
-# Left out under the sanitizers, to keep CI within 30 minutes on 2 cores: tests that repeat, for
-# minutes of sanitized time, code paths the other tests already take (the verdict's known-answer
-# ensembles refit hundreds of bootstrap resamples; the process-level Slurm, signal and fault
-# tests run whole sweeps of dem processes; the longest engine equivalence runs), and the Python
+# Under the sanitizers a DEM step costs about 40 times its release time, so to keep CI within 30
+# minutes on 2 cores the sanitized pass runs the suite's short tests (161 of them, 9 s unsanitized:
+# the contact law, collisions, scenarios and validation, the CLI's errors, readers and writers,
+# neighbour lists, the continuum, fits, statistics, the case cache with its fake dem, profiles)
+# and leaves out the tests that repeat those code paths for minutes: whole settled columns,
+# restarts and engine equivalence runs, the sweeps with real dem processes (tiny sweeps, signals,
+# faults, Slurm), the bootstrap's known-answer ensembles, the coverage runs; and the Python
 # module, which the sanitized build does not make.
-sanitize_skip='^(KnownAnswer\.|SlurmExecutor|Slurm\.|CompareSignals\.|FaultsInASweep\.|python\.)'
+sanitize_skip='^(KnownAnswer\.|SlurmExecutor\.|CompareSignals\.|FaultsInASweep\.|Column\.|Coverage\.|python\.|Restart\.|RunFile\.TrajectoryEnds|Engine\.(SameSeed|ResultDoesNot|EqualBeads|ReleasedPair)|ContactList\.|TinySweep\.|BatchFilling\.|CacheWithRealDem\.|Import\.ImportedPackingRuns|ProfileEnsemble\.DepthFiles)'
 # The sanitizer suite: every finding (an invalid access, a leak, undefined behaviour) aborts its
-# test. RelWithDebInfo: optimised as the release build is, with the lines in the reports.
+# test. Optimised as the release build is (-O2), with line tables only (-g1: the reports' file and
+# line, at less compile time than full debug information).
 sanitize() {
-  build_tree build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILOSCOPE_SANITIZE=ON
+  build_tree build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILOSCOPE_SANITIZE=ON \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
   echo "setup: the test suite under AddressSanitizer and UndefinedBehaviorSanitizer (build-sanitize/)"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 run_suite build-sanitize "$sanitize_skip"

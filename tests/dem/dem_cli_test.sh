@@ -56,6 +56,10 @@ FullDiskWriteExitsOneAndKeepsTheEarlierFile)
     (
       [ $mode = ignored ] && trap '' XFSZ
       ulimit -f 50
+      # Under the sanitizers: HDF5 cannot free a file whose close failed, and dem keeps it from
+      # closing that file again at exit (H5dont_atexit, which is what stops its double free), so
+      # the failed write's HDF5 structures stay allocated until the process ends a moment later.
+      export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
       "$dem" run tiny.toml --out run.h5 --force --threads 1 > stdout.txt 2> stderr.txt
       echo $? > rc.txt
     )
