@@ -155,6 +155,8 @@ std::string csv_string(const std::string& s) {
   return out + "\"";
 }
 
+}  // namespace
+
 std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
                                        const ReportContext& x) {
   std::vector<std::string> lines;
@@ -208,8 +210,6 @@ std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
                   "1.645/sqrt(n))");
   return lines;
 }
-
-}  // namespace
 
 Format parse_format(std::string_view name) {
   if (name == "markdown" || name == "md") return Format::markdown;
@@ -295,6 +295,42 @@ std::vector<std::pair<const char*, double>> row_numbers(const Row& r, const Poin
       {"h_max", c.window.h_max * p.diameter}};
 }
 
+std::vector<TextTable> table_cells(const std::vector<PointResult>& points) {
+  TextTable verdicts{{"mu_w", "d", "seeds", "verdict", "confidence", "RMS deviation", "max deviation",
+                      "f wall", "k_fit/k_meas", "a (d)", "r1", "chi2/dof J", "dAIC", "reason"},
+                     {true, true, true, false, true, false, false, false, false, false, true, true,
+                      true, false},
+                     {}};
+  TextTable values{{"mu_w", "d", "R/d", "l/R", "k", "a", "chi2/dof VC", "RMS VC", "k Jaky",
+                    "k Rankine", "k Walker", "k meas", "M_app/M_fill", "sigma_sat", "Coulomb wall",
+                    "Coulomb pair"},
+                   {true, true, true, false, false, false, true, true, true, true, true, true,
+                    false, false, false, false},
+                   {}};
+  for (const PointResult& p : points) {
+    const Row r = row_of(p);
+    verdicts.rows.push_back(
+        {general(r.mu_w), general(r.d), general(r.seeds), verdict_text(r),
+         std::isfinite(r.confidence) ? fixed(100 * r.confidence, 0) + "%" : std::string("n/a"),
+         interval_text(r.dev, 100, 1, "%"), interval_text(r.dev_max, 100, 1, "%"),
+         interval_text(r.friction, 1, 2), interval_text(r.k_ratio, 1, 2),
+         interval_text(r.zone_a, 1, 1), fixed(r.lag1, 2), general(r.chi2_j), fixed(r.delta_aic, 1),
+         r.reason});
+    values.rows.push_back(
+        {general(r.mu_w), general(r.d), general(r.r_over_d),
+         with_error(r.l_over_r, r.l_over_r_err, 2), with_error(r.k, r.k_err, 2),
+         with_error(r.a, r.a_err, 1), general(r.chi2_vc), interval_text(r.vc_dev, 100, 1, "%"),
+         fixed(r.k_jaky, 2), fixed(r.k_rankine, 2),
+         std::isnan(r.k_walker) ? "n/a" : fixed(r.k_walker, 2), fixed(r.k_meas, 2),
+         with_error(r.m_app / r.m_fill, r.m_app_err / r.m_fill, 3),
+         r.sat_extrapolated ? std::string("(l > column)")
+                            : with_error(r.sigma_sat, r.sigma_sat_err, 2),
+         with_error(r.wall_share, r.wall_share_err, 3),
+         with_error(r.pair_share, r.pair_share_err, 4)});
+  }
+  return {verdicts, values};
+}
+
 std::string format_table(const std::vector<PointResult>& points, const ReportContext& context,
                          Format format) {
   std::vector<Row> rows;
@@ -303,34 +339,18 @@ std::string format_table(const std::vector<PointResult>& points, const ReportCon
   std::ostringstream out;
   if (format == Format::markdown) {
     for (const std::string& l : lines) out << "> " << l << "\n";
-    out << "\n| mu_w | d | seeds | verdict | confidence | RMS deviation | max deviation | f wall | "
-           "k_fit/k_meas | a (d) | r1 | chi2/dof J | dAIC | reason |\n"
-           "|---:|---:|---:|---|---:|---|---|---|---|---|---:|---:|---:|---|\n";
-    for (const Row& r : rows)
-      out << "| " << general(r.mu_w) << " | " << general(r.d) << " | " << r.seeds << " | "
-          << verdict_text(r) << " | "
-          << (std::isfinite(r.confidence) ? fixed(100 * r.confidence, 0) + "%" : std::string("n/a"))
-          << " | " << interval_text(r.dev, 100, 1, "%") << " | "
-          << interval_text(r.dev_max, 100, 1, "%") << " | " << interval_text(r.friction, 1, 2)
-          << " | " << interval_text(r.k_ratio, 1, 2) << " | " << interval_text(r.zone_a, 1, 1)
-          << " | " << fixed(r.lag1, 2) << " | " << general(r.chi2_j) << " | "
-          << fixed(r.delta_aic, 1) << " | " << r.reason << " |\n";
-    out << "\n| mu_w | d | R/d | l/R | k | a | chi2/dof VC | RMS VC | k Jaky | k Rankine | k Walker "
-           "| k meas | M_app/M_fill | sigma_sat | Coulomb wall | Coulomb pair |\n"
-           "|---:|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---|\n";
-    for (const Row& r : rows)
-      out << "| " << general(r.mu_w) << " | " << general(r.d) << " | " << general(r.r_over_d)
-          << " | " << with_error(r.l_over_r, r.l_over_r_err, 2) << " | "
-          << with_error(r.k, r.k_err, 2) << " | " << with_error(r.a, r.a_err, 1) << " | "
-          << general(r.chi2_vc) << " | " << interval_text(r.vc_dev, 100, 1, "%") << " | "
-          << fixed(r.k_jaky, 2) << " | " << fixed(r.k_rankine, 2) << " | "
-          << (std::isnan(r.k_walker) ? "n/a" : fixed(r.k_walker, 2)) << " | "
-          << fixed(r.k_meas, 2) << " | "
-          << with_error(r.m_app / r.m_fill, r.m_app_err / r.m_fill, 3) << " | "
-          << (r.sat_extrapolated ? std::string("(l > column)")
-                                 : with_error(r.sigma_sat, r.sigma_sat_err, 2))
-          << " | " << with_error(r.wall_share, r.wall_share_err, 3) << " | "
-          << with_error(r.pair_share, r.pair_share_err, 4) << " |\n";
+    for (const TextTable& t : table_cells(points)) {
+      out << "\n|";
+      for (const std::string& h : t.header) out << " " << h << " |";
+      out << "\n|";
+      for (bool right : t.right_aligned) out << (right ? "---:|" : "---|");
+      out << "\n";
+      for (const auto& cells : t.rows) {
+        out << "|";
+        for (const std::string& c : cells) out << " " << c << " |";
+        out << "\n";
+      }
+    }
     return out.str();
   }
   if (format == Format::csv) {

@@ -41,6 +41,20 @@ struct ReportContext {
 std::string format_table(const std::vector<PointResult>& rows, const ReportContext& context,
                          Format format);
 
+// How the table's numbers were made, one sentence each (stage, window, weights, the verdict rule
+// in words, units): the header of every table format and of the HTML report.
+std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
+                                       const ReportContext& context);
+
+// The Markdown table as cells, for other renderings of the same table (the HTML report): the
+// verdicts with what they rest on, then the fitted and measured values; one row per point.
+struct TextTable {
+  std::vector<std::string> header;
+  std::vector<bool> right_aligned;  // numbers, one per column
+  std::vector<std::vector<std::string>> rows;
+};
+std::vector<TextTable> table_cells(const std::vector<PointResult>& rows);
+
 // DIR/summary.h5 (written to a temporary name, then renamed): /context attributes, one group per
 // row /points/NN with attributes (mu_w, d, verdict, fitted values with errors, chi2/dof, AIC, BIC,
 // status, iterations) and datasets (h, sigma_zz, sigma_zz_se, each model's prediction).
