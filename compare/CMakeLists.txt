@@ -19,6 +19,7 @@ add_library(siloscope_compare
   src/case_cache.cpp
   src/default_scenario.cpp
   src/ensemble.cpp
+  src/html_report.cpp
   src/job_runner.cpp
   src/local_executor.cpp
   src/pipeline.cpp
@@ -26,6 +27,7 @@ add_library(siloscope_compare
   src/profile_file.cpp
   src/range.cpp
   src/report.cpp
+  src/report_svg.cpp
   src/slurm_executor.cpp
   src/sweep.cpp
 )

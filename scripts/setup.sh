@@ -17,6 +17,7 @@ packages=(
   gnuplot-nox python3 python3-h5py
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   slurm-wlm munge
+  chromium python3-pil
 )
 source "$root/scripts/install-missing.sh"
 install_missing setup "${packages[@]}"

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "siloscope/compare/default_scenario.hpp"
+#include "siloscope/compare/html_report.hpp"
 #include "siloscope/compare/pipeline.hpp"
 #include "siloscope/compare/profile_file.hpp"
 #include "siloscope/compare/range.hpp"
@@ -229,6 +230,10 @@ int main(int argc, char** argv) {
                  "verdict: seed of the bootstrap's random numbers (same seed, same table)")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "skip the gnuplot figures");
+  bool report = false, force = false;
+  app.add_flag("--report", report,
+               "also write RESULTS/report.html: one self-contained page with the table and figures");
+  app.add_flag("--force", force, "overwrite an existing RESULTS/report.html");
   app.add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
 
   try {
@@ -247,6 +252,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--density '" + density_text + "': use bulk or profile");
     analysis.density_profile = density_text == "profile";
     const fs::path dir = results;
+    if (report) check_report_path(dir / "report.html", force);
     std::vector<PointResult> rows;
     ReportContext context;
     context.window = window;
@@ -334,12 +340,15 @@ int main(int argc, char** argv) {
     std::cout.flush();
     const OutputFiles files = write_outputs(dir, rows, context, !no_plots, gnuplot);
     if (!files.plot_notice.empty()) status(files.plot_notice);
+    if (report)
+      write_html_report(dir / "report.html", rows, context, this_build(argc, argv), force);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     char line[64];
     std::snprintf(line, sizeof line, "%.1f s", wall);
     status("wrote " + (dir / "table.{md,csv,json}").string() + ", " + (dir / "summary.h5").string() +
-           (no_plots ? "" : ", " + (dir / "plots").string() + "/*.png") + " in " + line);
+           (no_plots ? "" : ", " + (dir / "plots").string() + "/*.png") +
+           (report ? ", " + (dir / "report.html").string() : "") + " in " + line);
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "compare: %s\n", e.what());
     return 128 + e.signal;

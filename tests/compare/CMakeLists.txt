@@ -9,6 +9,7 @@ add_executable(compare_tests
   coverage_test.cpp
   fault_test.cpp
   fit_test.cpp
+  html_report_test.cpp
   profile_file_test.cpp
   range_test.cpp
   statistics_test.cpp
@@ -27,6 +28,13 @@ target_compile_definitions(compare_tests PRIVATE SILOSCOPE_DEM_EXECUTABLE="$<TAR
                            SILOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(compare_tests dem compare fake_run_file)
 gtest_discover_tests(compare_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# compare --report's page in headless Chromium (Debian's chromium, installed by scripts/setup.sh):
+# the screenshot is not blank, every figure has a size, the console stays silent.
+add_test(NAME compare.HtmlReport.RendersInChromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_render_test.py
+                 $<TARGET_FILE:compare> ${PROJECT_SOURCE_DIR}/tests/data)
+set_tests_properties(compare.HtmlReport.RendersInChromium PROPERTIES TIMEOUT 300)
 
 # slurm_tests: compare --executor slurm through a real Slurm (scripts/slurm-local.sh); the tests
 # share the cluster's CPUs and run one at a time.
