@@ -54,7 +54,7 @@ def main():
     h, sigma = columns["h"], columns["sigma_zz"]
     se = columns.get("sigma_zz_se")
 
-    result = siloscope.fit(h, sigma, sigma_se=se, model="janssen", h_min=args.h_min,
+    result = siloscope.fit_model(h, sigma, sigma_se=se, model="janssen", h_min=args.h_min,
                            radius=radius, rho=rho, l=radius / 2)
     l = result["parameters"]["l"]
     print(f"Janssen fit to {args.csv}: l = {l['value']:.4g} +- {l['uncertainty']:.2g} d, "

@@ -18,9 +18,13 @@ pybind11_add_module(siloscope_python_core NO_EXTRAS module.cpp)
 set_target_properties(siloscope_python_core PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(siloscope_python_core PRIVATE Siloscope::compare_core)
-foreach(source __init__.py run_file.py)
+foreach(source __init__.py run_file.py table_row.py)
   configure_file(siloscope/${source} ${package_dir}/${source} COPYONLY)
 endforeach()
+# fit() asks the compare built beside the package for its table row (table_row.py).
+file(GENERATE OUTPUT ${package_dir}/_paths.py
+     CONTENT "COMPARE_EXECUTABLE = \"$<TARGET_FILE:compare>\"\n")
+add_dependencies(siloscope_python_core compare)
 
 add_test(NAME python.siloscope
          COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)

@@ -1,5 +1,5 @@
 // siloscope._core: the continuum column models of Siloscope::continuum (CVODE) as functions of
-// depth, and compare's least-squares fit of them to a profile (GSL), for Python. A thin layer:
+// depth, and compare's least-squares fit of one of them to a profile (GSL), for Python. A thin layer:
 // parameters by keyword, numpy arrays in and out.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -91,7 +91,7 @@ PYBIND11_MODULE(_core, m) {
       py::arg("model"), py::arg("mu"), py::arg("mu_w"),
         "k of a friction model ('jaky', 'rankine-active', 'rankine-passive', 'walker') at mu, mu_w.");
   m.def(
-      "fit",
+      "fit_model",
       [](const Depths& h, const Depths& sigma_zz, std::optional<Depths> sigma_se, const std::string& model_name,
          double h_min, double h_max, const std::vector<std::string>& free, const py::kwargs& kw) {
         if (h.size() != sigma_zz.size()) throw std::invalid_argument("h and sigma_zz differ in length");

@@ -97,3 +97,64 @@ def test_example_fits_a_profile(tmp_path):
     # The example's profile was made with l = 6 d: the fit finds it.
     l_fit = float(result.stdout.split("l =")[1].split()[0])
     assert l_fit == pytest.approx(6.0, rel=0.05)
+
+
+# ---- fit(): compare's table row for profiles given from Python --------------------------------
+
+R, MU_W, K, PHI = 3.0, 0.5, 0.8, 0.6
+RHO = PHI * 6 / np.pi
+L = R / (2 * MU_W * K)  # 3.75 d
+
+
+def seeds_of(model, rng_seed, count=4, **shape):
+    """`count` seeds of a column model on 26 slabs of 1 d (the deepest on the floor): each seed
+    with its own whole-profile factor (2 %) and an independent scatter per slab (1 %)."""
+    rng = np.random.default_rng(rng_seed)
+    h = np.arange(26) + 0.5
+    exact = model(h, radius=R, rho=RHO, l=L, **shape)
+    return [{"h": h, "sigma_zz": exact * (1 + 0.02 * rng.standard_normal())
+             * (1 + 0.01 * rng.standard_normal(h.size))} for _ in range(count)]
+
+
+@pytest.mark.parametrize("rng_seed", [1, 2, 3])
+def test_fit_gives_the_table_row_and_janssen_holds_on_a_janssen_column(rng_seed):
+    row = siloscope.fit(*seeds_of(siloscope.janssen, rng_seed), radius=R, rho=RHO, mu_w=MU_W,
+                        resamples=200)
+    assert row["verdict"] == "Janssen holds", row["reason"]
+    assert row["seeds"] == 4 and row["mu_w"] == MU_W and row["R_over_d"] == R
+    # The deviation and its interval: bounded by the tolerance (5 %), the value inside.
+    assert row["deviation_rms_low"] <= row["deviation_rms"] <= row["deviation_rms_high"] <= 0.05
+    assert 0.5 <= row["verdict_confidence"] <= 1.0
+    # The fit finds the screening length the profile was made with: l/R = 1.25.
+    assert row["l_over_R"] == pytest.approx(L / R, rel=0.1)
+    assert row["l_over_R_err"] > 0
+    assert row["chi2dof_janssen"] > 0 and np.isfinite(row["aic_janssen"])
+    assert row["weights"] == "stderr" and isinstance(row["reason"], str)
+    assert any("verdict" in line for line in row["context"])
+
+
+def test_fit_sees_a_hydrostatic_zone_in_a_vanel_clement_column():
+    row = siloscope.fit(*seeds_of(siloscope.vanel_clement, 7, a=8.0), radius=R, rho=RHO,
+                        mu_w=MU_W, resamples=200)
+    assert row["verdict"] == "hydrostatic zone", row["reason"]
+    # The zone's depth, to within a slab (1 d); in the fixed length unit, here d.
+    assert row["a"] == pytest.approx(8.0, abs=1.0)
+    assert row["zone_a_low"] < row["zone_a_high"]
+
+
+def test_fit_reads_profile_files_and_names_bad_input(tmp_path):
+    root = os.environ.get("SILOSCOPE_ROOT")
+    if not root:
+        pytest.skip("SILOSCOPE_ROOT not set; ctest sets it")
+    lammps = os.path.join(root, "tests", "data", "lammps")
+    row = siloscope.fit(os.path.join(lammps, "silo_seed1.profile"),
+                        os.path.join(lammps, "silo_seed2.profile"), radius=10, mu_w=0.5,
+                        stress_column="v_szz", resamples=200)
+    assert row["seeds"] == 2 and row["verdict"] in ("Janssen holds", "hydrostatic zone",
+                                                    "breaks down", "undecided")
+    with pytest.raises(ValueError, match="sigma_zz"):
+        siloscope.fit({"h": [0.5, 1.5]}, radius=R)
+    with pytest.raises(ValueError, match="differ in length"):
+        siloscope.fit({"h": [0.5, 1.5], "sigma_zz": [1.0]}, radius=R)
+    with pytest.raises(ValueError, match="--tolerance"):
+        siloscope.fit(*seeds_of(siloscope.janssen, 1), radius=R, rho=RHO, mu_w=MU_W, tolerance=-1)
