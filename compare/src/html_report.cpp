@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "siloscope/compare/plots.hpp"
 #include "siloscope/dem/version.hpp"
 
 namespace siloscope::compare {
@@ -48,12 +49,25 @@ constexpr Look kModels[] = {{"#d62728", ""},
                             {"#9467bd", "8 3 2 3"},
                             {"#ff7f0e", "10 4"}};
 
-std::string point_heading(const PointResult& p) {
+std::string point_heading(std::size_t index, const PointResult& p) {
+  return "Point " + std::to_string(index + 1) + ": mu_w = " + g3(p.mu_w) +
+         ", d = " + g3(p.diameter) + ", R/d = " + g3(p.analysis.ensemble.radius);
+}
+
+// The verdict with the number it rests on, e.g. "breaks down: RMS deviation 10.7 % [9.4, 11.2]".
+std::string verdict_line(const PointResult& p) {
   const Assessment& s = p.analysis.assessment;
-  std::string verdict = p.analysis.verdict;
-  if (verdict == "undecided" && !s.leaning.empty()) verdict += " (leans " + s.leaning + ")";
-  return "mu_w = " + g3(p.mu_w) + ", d = " + g3(p.diameter) +
-         ", R/d = " + g3(p.analysis.ensemble.radius) + ": " + verdict;
+  std::string out = p.analysis.verdict;
+  if (out == "undecided" && !s.leaning.empty()) out += " (leans " + s.leaning + ")";
+  char deviation[96];
+  if (s.deviation_rms.has_interval())
+    std::snprintf(deviation, sizeof deviation, ": RMS deviation from Janssen %.1f %% [%.1f, %.1f]",
+                  100 * s.deviation_rms.value, 100 * s.deviation_rms.low,
+                  100 * s.deviation_rms.high);
+  else
+    std::snprintf(deviation, sizeof deviation, ": RMS deviation from Janssen %.1f %% (one seed)",
+                  100 * s.deviation_rms.value);
+  return out + deviation;
 }
 
 std::string verdict_rule_in_words(const ReportContext& x, std::size_t seeds) {
@@ -156,7 +170,7 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
   const ProfileData raw = e.profile();  // the seeds' own standard errors, before any floor
   Chart chart;
   chart.id = "point" + std::to_string(index);
-  chart.title = point_heading(point);
+  chart.title = verdict_line(point);
 
   ChartPanel profile;
   profile.height = 400;
@@ -207,29 +221,21 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
 
   ChartPanel residuals;
   residuals.height = 220;
-  const bool weighted = !c.data.sigma.empty();
   residuals.x_label = profile.x_label;
-  residuals.y_label = weighted ? "(data − fit) / fit weight" : "(data − fit) / data";
+  residuals.y_label = c.data.sigma.empty() ? "(data − fit) / data" : "(data − fit) / fit weight";
   residuals.x_min = profile.x_min;
   residuals.x_max = profile.x_max;
   residuals.x_marks = profile.x_marks;
   residuals.zero_line = true;
-  const FitResult* fits[] = {&c.janssen, &c.vanel_clement};
+  const FitResiduals r = fit_residuals(c);
+  const std::vector<double>* values[] = {&r.janssen, &r.vanel_clement};
   const char* names[] = {"Janssen", "Vanel-Clement"};
   double extent = 0;
   for (int m = 0; m < 2; ++m) {
-    const FitResult& f = *fits[m];
-    ChartSeries s{names[m], kModels[m].colour, kModels[m].dash, true, true, {}, {}, {}};
-    for (std::size_t k = 0; k < f.depth.size(); ++k) {
-      double scale = std::abs(f.data[k]);
-      if (weighted)
-        for (std::size_t q = 0; q < c.data.depth.size(); ++q)
-          if (c.data.depth[q] == f.depth[k]) scale = c.data.sigma[q];
-      if (!(scale > 0)) continue;
-      s.x.push_back(f.depth[k] * d);
-      s.y.push_back((f.data[k] - f.prediction[k]) / scale);
-      if (std::isfinite(s.y.back())) extent = std::max(extent, std::abs(s.y.back()));
-    }
+    ChartSeries s{names[m], kModels[m].colour, kModels[m].dash, true, true, {}, *values[m], {}};
+    for (double h : r.h) s.x.push_back(h * d);
+    for (double v : s.y)
+      if (std::isfinite(v)) extent = std::max(extent, std::abs(v));
     residuals.series.push_back(s);
   }
   residuals.y_max = extent > 0 ? 1.15 * extent : 1.0;
@@ -273,7 +279,7 @@ std::string html_report(const std::vector<PointResult>& rows, const ReportContex
     const PointResult& p = rows[i];
     const CaseAnalysis& c = p.analysis;
     out << "<section class=\"point\" id=\"point-" << i << "\">\n<h3>"
-        << xml_escape(point_heading(p)) << "</h3>\n<figure>\n"
+        << xml_escape(point_heading(i, p)) << "</h3>\n<figure>\n"
         << render_svg(profile_chart(p, i)) << "<figcaption>Top: the vertical "
         << "stress against depth, "
         << (c.ensemble.seeds >= 2 ? "the mean over the seeds with its standard error" : "one seed")

@@ -107,16 +107,9 @@ std::string profile_panel(PlotFiles& files, std::size_t i, const PointResult& p,
     std::ostringstream out;
     out << "# h (data - janssen)/s (data - vanel_clement)/s; s = the fit's weight, or |data| "
            "(relative) without one\n";
-    for (std::size_t k = 0; k < c.janssen.depth.size(); ++k) {
-      const double s = c.data.sigma.empty() ? std::abs(c.janssen.data[k]) : 0.0;
-      double se = s;
-      if (!c.data.sigma.empty())
-        for (std::size_t q = 0; q < c.data.depth.size(); ++q)
-          if (c.data.depth[q] == c.janssen.depth[k]) se = c.data.sigma[q];
-      if (!(se > 0)) continue;
-      out << g(c.janssen.depth[k] * d) << " " << g((c.janssen.data[k] - c.janssen.prediction[k]) / se)
-          << " " << g((c.vanel_clement.data[k] - c.vanel_clement.prediction[k]) / se) << "\n";
-    }
+    const FitResiduals r = fit_residuals(c);
+    for (std::size_t k = 0; k < r.h.size(); ++k)
+      out << g(r.h[k] * d) << " " << g(r.janssen[k]) << " " << g(r.vanel_clement[k]) << "\n";
     files.write(std::string(stem) + "_resid.dat", out.str());
   }
   std::ostringstream gp;
@@ -156,6 +149,22 @@ std::string profile_panel(PlotFiles& files, std::size_t i, const PointResult& p,
 }
 
 }  // namespace
+
+FitResiduals fit_residuals(const CaseAnalysis& c) {
+  FitResiduals r;
+  r.relative = c.data.sigma.empty();
+  for (std::size_t k = 0; k < c.janssen.depth.size() && k < c.vanel_clement.depth.size(); ++k) {
+    double s = r.relative ? std::abs(c.janssen.data[k]) : 0.0;
+    if (!r.relative)
+      for (std::size_t q = 0; q < c.data.depth.size(); ++q)
+        if (c.data.depth[q] == c.janssen.depth[k]) s = c.data.sigma[q];
+    if (!(s > 0)) continue;
+    r.h.push_back(c.janssen.depth[k]);
+    r.janssen.push_back((c.janssen.data[k] - c.janssen.prediction[k]) / s);
+    r.vanel_clement.push_back((c.vanel_clement.data[k] - c.vanel_clement.prediction[k]) / s);
+  }
+  return r;
+}
 
 PlotOutcome write_plots(const fs::path& dir, const std::vector<PointResult>& rows,
                         const std::string& gnuplot) {

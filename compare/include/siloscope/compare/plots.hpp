@@ -20,6 +20,15 @@ struct PlotOutcome {
 // sweep: profiles.png (all points), mapp.png (M_app(M_fill)), k_mu.png (fitted k and l/R against
 // mu_w, one line per d, with the k(mu) predictions), k_d.png (against d, when several d),
 // verdict_map.png. Everything in the fixed length unit.
+// The residual panels' numbers, shared by the gnuplot figures and the HTML report: at each depth
+// of the window (own units), (data - fit) / s for Janssen and Vanel-Clement, s the fit's weight
+// there (the standard error, raised to its floor), or |data| without weights (relative).
+struct FitResiduals {
+  bool relative = false;
+  std::vector<double> h, janssen, vanel_clement;
+};
+FitResiduals fit_residuals(const CaseAnalysis& analysis);
+
 PlotOutcome write_plots(const std::filesystem::path& dir, const std::vector<PointResult>& rows,
                         const std::string& gnuplot = "gnuplot");
 
