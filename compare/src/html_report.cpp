@@ -178,15 +178,12 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
   profile.y_label = "vertical stress σzz (m g/d²)";
   profile.x_max = std::max(e.z_surface * d, c.data.depth.empty() ? 1.0 : c.data.depth.back() * d);
   profile.x_marks = {c.window.h_min * d, c.window.h_max * d};
-  ChartSeries data{e.seeds >= 2 ? "mean of " + std::to_string(e.seeds) + " seeds ± standard error"
-                                : std::string("one seed (no error bar)"),
-                   kData.colour,
-                   kData.dash,
-                   false,
-                   true,
-                   {},
-                   {},
-                   {}};
+  ChartSeries data;
+  data.label = e.seeds >= 2 ? "mean of " + std::to_string(e.seeds) + " seeds ± standard error"
+                            : std::string("one seed (no error bar)");
+  data.colour = kData.colour;
+  data.line = false;
+  data.markers = true;
   double top = 0;
   for (std::size_t k = 0; k < c.data.depth.size(); ++k) {
     const double se = raw.sigma.size() == c.data.depth.size() ? raw.sigma[k] : 0.0;
@@ -195,8 +192,9 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
     data.error.push_back(se * d);
     if (std::isfinite(c.data.sigma_zz[k])) top = std::max(top, (c.data.sigma_zz[k] + se) * d);
   }
-  ChartSeries hydrostatic{
-      "hydrostatic ρ g h", kHydrostatic.colour, kHydrostatic.dash, true, false, {}, {}, {}};
+  ChartSeries hydrostatic;
+  hydrostatic.label = "hydrostatic ρ g h";
+  hydrostatic.colour = kHydrostatic.colour;
   for (double h : c.curve_h) {
     hydrostatic.x.push_back(h * d);
     hydrostatic.y.push_back(e.rho * e.gravity * h * d);
@@ -208,7 +206,10 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
         m == 0   ? "Janssen fit, l = " + g3(c.l * d) + " d"
         : m == 1 ? "Vanel-Clement fit, a = " + g3(c.a * d) + " d, l = " + g3(c.l_vc * d) + " d"
                  : c.curve_names[m] + " k = R/(2 mu_w l) predicted";
-    ChartSeries s{label, look.colour, look.dash, true, false, {}, {}, {}};
+    ChartSeries s;
+    s.label = label;
+    s.colour = look.colour;
+    s.dash = look.dash;
     for (std::size_t k = 0; k < c.curve_h.size(); ++k) {
       s.x.push_back(c.curve_h[k] * d);
       s.y.push_back(c.curves[m][k] * d);
@@ -232,7 +233,12 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
   const char* names[] = {"Janssen", "Vanel-Clement"};
   double extent = 0;
   for (int m = 0; m < 2; ++m) {
-    ChartSeries s{names[m], kModels[m].colour, kModels[m].dash, true, true, {}, *values[m], {}};
+    ChartSeries s;
+    s.label = names[m];
+    s.colour = kModels[m].colour;
+    s.dash = kModels[m].dash;
+    s.markers = true;
+    s.y = *values[m];
     for (double h : r.h) s.x.push_back(h * d);
     for (double v : s.y)
       if (std::isfinite(v)) extent = std::max(extent, std::abs(v));
