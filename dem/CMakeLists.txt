@@ -1,7 +1,15 @@
+# The scenario library: keys, presets, TOML form, validation and the stage names; no engine, so
+# that compare resolves scenarios in-process without seeing Simulation.
+add_library(siloscope_dem_scenario src/scenario.cpp)
+add_library(Siloscope::dem_scenario ALIAS siloscope_dem_scenario)
+target_include_directories(siloscope_dem_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(siloscope_dem_scenario PUBLIC cxx_std_20)
+target_link_libraries(siloscope_dem_scenario PUBLIC Eigen3::Eigen PRIVATE toml11::toml11)
+
 add_library(siloscope_dem
   src/neighbor_list.cpp
   src/simulation.cpp
-  src/scenario.cpp
+  src/scenario_simulation.cpp
   src/pour.cpp
   src/measure.cpp
   src/protocol.cpp
@@ -43,7 +51,7 @@ foreach(isa IN LISTS siloscope_kernel_isas)
 endforeach()
 target_include_directories(siloscope_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(siloscope_dem SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(siloscope_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
+target_link_libraries(siloscope_dem PUBLIC Siloscope::dem_scenario Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
                       PRIVATE toml11::toml11)
 
 add_executable(dem app/main.cpp)

@@ -29,11 +29,6 @@ namespace {
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested = true; }
 
-Scenario load(const std::string& path, const std::vector<std::string>& sets) {
-  return path.empty() ? Scenario::resolve(default_scenario_toml(), "the embedded default", sets)
-                      : Scenario::from_file(path, sets);
-}
-
 // Runs (or continues) a protocol writing `out`; checkpoints go to out + ".checkpoint" until the
 // run is complete, then the finished file is renamed into place and the checkpoint removed.
 int execute(Protocol& protocol, const std::string& label, const std::string& out, bool force,
@@ -116,7 +111,7 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
 
 int run(const std::string& path, const std::vector<std::string>& sets, const std::string& out,
         bool force, int threads, double stop_at) {
-  Scenario sc = load(path, sets);
+  Scenario sc = Scenario::load(path, sets);
   if (threads > 0) sc.threads = threads;
   if (sc.threads > 0) omp_set_num_threads(sc.threads);
   for (const std::string& path : output_paths(out)) check_output_path(path, force);
@@ -191,6 +186,8 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"Siloscope DEM: spheres poured into a cylindrical silo, Hertzian history contacts"};
   app.require_subcommand(1);
+  // compare checks that the dem it runs is the engine it resolved the scenarios with.
+  app.set_version_flag("--version", version_line());
   std::string scenario, out = "run.h5";
   std::vector<std::string> sets;
   bool force = false;
@@ -262,8 +259,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*show_cmd) {
-      std::cout << "# dem " << kVersion << ", results revision " << kResultsRevision << "\n"
-                << load(scenario, sets).to_toml();
+      std::cout << Scenario::load(scenario, sets).resolved_text();
       return 0;
     }
   } catch (const std::exception& e) {

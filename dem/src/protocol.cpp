@@ -70,7 +70,8 @@ Protocol::Protocol(const Scenario& scenario)
     pourer_.set_target(0);
     position_.stage = 1;
     position_.stage_start_step = sim_.step_index();
-    stages_.push_back({"pour", sim_.step_index(), sim_.time(), "from packing " + scenario_.initial_packing});
+    stages_.push_back({std::string(to_string(Stage::pour)), sim_.step_index(), sim_.time(),
+                       "from packing " + scenario_.initial_packing});
   }
   // Slabs from the floor to well above the column expected at volume fraction 0.6.
   const double bead = M_PI * std::pow(scenario_.diameter, 3) / 6.0;
@@ -150,7 +151,8 @@ void Protocol::sample() {
 
 void Protocol::end_stage(const std::string& why) {
   sample();
-  stages_.push_back({kStageNames[position_.stage], sim_.step_index(), sim_.time(), why});
+  stages_.push_back(
+      {std::string(to_string(kStages.at(position_.stage))), sim_.step_index(), sim_.time(), why});
   ++position_.stage;
   position_.stage_start_step = sim_.step_index();
 }
@@ -202,7 +204,7 @@ void Protocol::pour_continuously(const ProgressCallback& progress) {
       pourer_.insert_batch(sim_);
     }
     bool stuck = false;
-    advance_to(sim_.step_index() + check, "pour", progress, [&] {
+    advance_to(sim_.step_index() + check, std::string(to_string(Stage::pour)), progress, [&] {
       // A column that reaches the insertion region can never clear it.
       stuck = !pourer_.region_clear(sim_) && mean_kinetic_energy() < scenario_.settle_ke_threshold;
       return stuck;
@@ -228,10 +230,11 @@ void Protocol::pour_in_settled_batches(const ProgressCallback& progress) {
       position_.batch_start_step = sim_.step_index();
     }
     bool settled = false;
-    advance_to(position_.batch_start_step + batch_steps, "pour", progress, [&] {
-      return settled = pourer_.region_clear(sim_) &&
-                       mean_kinetic_energy() < scenario_.settle_ke_threshold;
-    });
+    advance_to(position_.batch_start_step + batch_steps, std::string(to_string(Stage::pour)),
+               progress, [&] {
+                 return settled = pourer_.region_clear(sim_) &&
+                                  mean_kinetic_energy() < scenario_.settle_ke_threshold;
+               });
     if (!pourer_.region_clear(sim_))
       throw ScenarioError("pour: a batch did not fall clear of the insertion region within its "
                           "fall time plus settle.max_time; raise pour.z_bottom or settle.max_time");
@@ -249,19 +252,22 @@ void Protocol::run(const ProgressCallback& progress) {
   }
   if (position_.stage == 1) {
     bool quiescent = false;
-    advance_to(position_.stage_start_step + steps_of(scenario_.settle_max_time), "settle", progress,
+    advance_to(position_.stage_start_step + steps_of(scenario_.settle_max_time),
+               std::string(to_string(Stage::settle)), progress,
                [&] { return quiescent = mean_kinetic_energy() < scenario_.settle_ke_threshold; });
     end_stage(quiescent ? "quiescent" : "time limit");
     if (scenario_.motion_wall == "none" || scenario_.motion_duration <= 0) position_.stage = 4;
     else sim_.wall(moving_wall(scenario_)).velocity = Vec3(0, 0, scenario_.motion_velocity);
   }
   if (position_.stage == 2) {
-    advance_to(position_.stage_start_step + steps_of(scenario_.motion_duration), "motion", progress, {});
+    advance_to(position_.stage_start_step + steps_of(scenario_.motion_duration),
+               std::string(to_string(Stage::motion)), progress, {});
     sim_.wall(moving_wall(scenario_)).velocity = Vec3::Zero();
     end_stage("duration");
   }
   if (position_.stage == 3) {
-    advance_to(position_.stage_start_step + steps_of(scenario_.relax_time), "relax", progress, {});
+    advance_to(position_.stage_start_step + steps_of(scenario_.relax_time),
+               std::string(to_string(Stage::relax)), progress, {});
     end_stage("duration");
   }
   final_frame_step_ = sim_.step_index();

@@ -14,63 +14,78 @@
 #include <toml.hpp>
 #include <variant>
 
+#include "siloscope/dem/version.hpp"
+
 namespace siloscope::dem {
 namespace {
 
 using Ref = std::variant<double*, std::int64_t*, int*, std::uint64_t*, bool*, std::string*>;
 
+// One row of the key table, for the code that handles every key alike (file, --set, TOML out).
 struct Field {
   const char* key;
   const char* unit;
   const char* help;
   Ref (*bind)(Scenario&);
+  // The key's own domain: the message naming the key, or empty when the value lies in it.
+  std::string (*refusal)(const Scenario&);
 };
+
+template <const auto& key>
+Field field() {
+  return {key.path, key.unit, key.help, [](Scenario& s) -> Ref { return &key.field(s); },
+          [](const Scenario& s) -> std::string {
+            const char* why = key.refuse(key.field(const_cast<Scenario&>(s)));
+            return why ? std::string(key.path) + " " + why : std::string();
+          }};
+}
 
 // The one list of scenario keys: file keys, --set keys and the /parameters output all use it.
 const std::vector<Field>& fields() {
+  namespace k = scenario_keys;
   static const std::vector<Field> table = {
-      {"preset", "", "contact preset: landry or paper (docs/physics.md)", [](Scenario& s) -> Ref { return &s.preset; }},
-      {"seed", "", "random seed of the insertion", [](Scenario& s) -> Ref { return &s.seed; }},
-      {"threads", "", "OpenMP threads (0: OpenMP default)", [](Scenario& s) -> Ref { return &s.threads; }},
-      {"particles.count", "", "number of beads N", [](Scenario& s) -> Ref { return &s.particle_count; }},
-      {"particles.diameter", "d", "bead diameter", [](Scenario& s) -> Ref { return &s.diameter; }},
-      {"particles.mass", "m", "bead mass", [](Scenario& s) -> Ref { return &s.mass; }},
-      {"silo.radius", "d", "cylinder radius R", [](Scenario& s) -> Ref { return &s.silo_radius; }},
-      {"silo.lid", "", "close the top with a lid", [](Scenario& s) -> Ref { return &s.lid; }},
-      {"silo.lid_height", "d", "height of the lid", [](Scenario& s) -> Ref { return &s.lid_height; }},
-      {"walls.mu_floor", "", "bead-floor friction", [](Scenario& s) -> Ref { return &s.mu_floor; }},
-      {"walls.mu_cylinder", "", "bead-cylinder friction mu_w", [](Scenario& s) -> Ref { return &s.mu_cylinder; }},
-      {"walls.mu_lid", "", "bead-lid friction", [](Scenario& s) -> Ref { return &s.mu_lid; }},
-      {"contact.k_n", "m g/d", "normal stiffness", [](Scenario& s) -> Ref { return &s.contact.k_n; }},
-      {"contact.k_t", "m g/d", "tangential stiffness (default 2/7 k_n)", [](Scenario& s) -> Ref { return &s.contact.k_t; }},
-      {"contact.gamma_n", "1/tau", "normal damping", [](Scenario& s) -> Ref { return &s.contact.gamma_n; }},
-      {"contact.gamma_t", "1/tau", "tangential damping", [](Scenario& s) -> Ref { return &s.contact.gamma_t; }},
-      {"contact.mu", "", "bead-bead friction", [](Scenario& s) -> Ref { return &s.contact.mu; }},
-      {"time.dt", "tau", "time step", [](Scenario& s) -> Ref { return &s.dt; }},
-      {"time.force_dt", "", "accept dt above 1/10 of the contact time", [](Scenario& s) -> Ref { return &s.force_dt; }},
-      {"time.gravity", "g", "gravitational acceleration (along -z)", [](Scenario& s) -> Ref { return &s.gravity; }},
-      {"neighbor.skin", "d", "Verlet skin", [](Scenario& s) -> Ref { return &s.skin; }},
-      {"neighbor.sort_every", "", "spatial re-sort every this many rebuilds (0: never)", [](Scenario& s) -> Ref { return &s.sort_every; }},
-      {"pour.z_bottom", "d", "bottom of the insertion region (default: above the expected column)", [](Scenario& s) -> Ref { return &s.pour_z_bottom; }},
-      {"pour.z_top", "d", "top of the insertion region (default: room for all beads at once)", [](Scenario& s) -> Ref { return &s.pour_z_top; }},
-      {"pour.volume_fraction", "", "volume fraction of each inserted batch", [](Scenario& s) -> Ref { return &s.pour_volume_fraction; }},
-      {"pour.velocity", "sqrt(g d)", "initial downward speed of inserted beads", [](Scenario& s) -> Ref { return &s.pour_velocity; }},
-      {"pour.max_attempts", "", "random tries per bead before the insertion fails", [](Scenario& s) -> Ref { return &s.pour_max_attempts; }},
-      {"pour.settle_batches", "", "batch filling: settle and record (M_fill, M_app) after each batch", [](Scenario& s) -> Ref { return &s.pour_settle_batches; }},
-      {"pour.batch_size", "", "beads per batch (0: as many as the region holds)", [](Scenario& s) -> Ref { return &s.pour_batch_size; }},
-      {"settle.ke_threshold", "m g d", "quiescent when mean kinetic energy per bead is below this", [](Scenario& s) -> Ref { return &s.settle_ke_threshold; }},
-      {"settle.max_time", "tau", "give up settling after this long", [](Scenario& s) -> Ref { return &s.settle_max_time; }},
-      {"settle.check_interval", "tau", "how often the kinetic energy is checked", [](Scenario& s) -> Ref { return &s.settle_check_interval; }},
-      {"initial.packing", "", "run file whose final state is the starting packing (skips the pour)", [](Scenario& s) -> Ref { return &s.initial_packing; }},
-      {"motion.wall", "", "wall dragged after settling: none, cylinder or floor", [](Scenario& s) -> Ref { return &s.motion_wall; }},
-      {"motion.velocity", "d/tau", "wall velocity along +z (negative: downward)", [](Scenario& s) -> Ref { return &s.motion_velocity; }},
-      {"motion.duration", "tau", "how long the wall moves", [](Scenario& s) -> Ref { return &s.motion_duration; }},
-      {"motion.relax_time", "tau", "relaxation after the wall stops", [](Scenario& s) -> Ref { return &s.relax_time; }},
-      {"output.interval", "tau", "time between observable samples", [](Scenario& s) -> Ref { return &s.output_interval; }},
-      {"output.frame_interval", "tau", "time between particle frames (0: final only)", [](Scenario& s) -> Ref { return &s.frame_interval; }},
-      {"output.slab_thickness", "d", "thickness of the stress-profile slabs", [](Scenario& s) -> Ref { return &s.slab_thickness; }},
-      {"output.cg_width", "d", "width of the coarse-graining Gaussian", [](Scenario& s) -> Ref { return &s.cg_width; }},
-      {"output.checkpoint_interval", "tau", "time between checkpoints (0: at the end and on Ctrl-C only)", [](Scenario& s) -> Ref { return &s.checkpoint_interval; }},
+      field<k::preset>(),
+      field<k::seed>(),
+      field<k::threads>(),
+      field<k::particle_count>(),
+      field<k::diameter>(),
+      field<k::mass>(),
+      field<k::silo_radius>(),
+      field<k::lid>(),
+      field<k::lid_height>(),
+      field<k::mu_floor>(),
+      field<k::mu_cylinder>(),
+      field<k::mu_lid>(),
+      field<k::contact_k_n>(),
+      field<k::contact_k_t>(),
+      field<k::contact_gamma_n>(),
+      field<k::contact_gamma_t>(),
+      field<k::contact_mu>(),
+      field<k::dt>(),
+      field<k::force_dt>(),
+      field<k::gravity>(),
+      field<k::skin>(),
+      field<k::sort_every>(),
+      field<k::pour_z_bottom>(),
+      field<k::pour_z_top>(),
+      field<k::pour_volume_fraction>(),
+      field<k::pour_velocity>(),
+      field<k::pour_max_attempts>(),
+      field<k::pour_settle_batches>(),
+      field<k::pour_batch_size>(),
+      field<k::settle_ke_threshold>(),
+      field<k::settle_max_time>(),
+      field<k::settle_check_interval>(),
+      field<k::initial_packing>(),
+      field<k::motion_wall>(),
+      field<k::motion_velocity>(),
+      field<k::motion_duration>(),
+      field<k::relax_time>(),
+      field<k::output_interval>(),
+      field<k::frame_interval>(),
+      field<k::slab_thickness>(),
+      field<k::cg_width>(),
+      field<k::checkpoint_interval>(),
   };
   return table;
 }
@@ -272,6 +287,11 @@ Scenario Scenario::from_file(const std::string& path, const std::vector<std::str
   return resolve(text.str(), path, overrides);
 }
 
+Scenario Scenario::load(const std::string& path, const std::vector<std::string>& overrides) {
+  return path.empty() ? resolve(default_scenario_toml(), "the embedded default", overrides)
+                      : from_file(path, overrides);
+}
+
 double Scenario::contact_time() const { return linear_contact_time(contact, 0.5 * mass); }
 
 double Scenario::memory_estimate() const {
@@ -316,52 +336,25 @@ void Scenario::validate() const {
                                             format_value(ref) + "; it must be a finite number");
     }
   }
-  require(particle_count > 0, "particles.count must be a positive number of beads");
-  require(diameter > 0, "particles.diameter must be positive (it is the length unit: use 1)");
-  require(mass > 0, "particles.mass must be positive (it is the mass unit: use 1)");
+  for (const Field& f : fields())
+    if (const std::string why = f.refusal(*this); !why.empty()) throw ScenarioError(why);
   require(silo_radius > diameter,
           "silo.radius must exceed particles.diameter (beads must fit in the cylinder)");
-  require(contact.k_n > 0, "contact.k_n must be positive");
-  require(contact.k_t >= 0, "contact.k_t must be non-negative");
-  require(contact.gamma_n >= 0, "contact.gamma_n must be non-negative");
-  require(contact.gamma_t >= 0, "contact.gamma_t must be non-negative");
-  require(contact.mu >= 0, "contact.mu must be non-negative");
-  require(mu_floor >= 0 && mu_cylinder >= 0 && mu_lid >= 0, "walls.mu_* must be non-negative");
-  require(dt > 0, "time.dt must be positive");
-  require(gravity >= 0, "time.gravity must be 0 or positive (gravity points along -z)");
-  require(skin > 0, "neighbor.skin must be positive (0.1 to 0.5 d is usual)");
-  require(sort_every >= 0, "neighbor.sort_every must be 0 (never) or positive");
-  require(pour_volume_fraction > 0 && pour_volume_fraction <= 0.6,
-          "pour.volume_fraction must lie in (0, 0.6]; random insertion jams far below 0.6, "
-          "use about 0.13 as the paper does");
   require(pour_z_top >= pour_z_bottom + diameter,
           "pour.z_top must exceed pour.z_bottom by at least one diameter");
   require(pour_z_bottom >= 0.5 * diameter, "pour.z_bottom must be above the floor");
-  require(pour_max_attempts > 0, "pour.max_attempts must be positive");
-  require(pour_batch_size >= 0, "pour.batch_size must be 0 (region capacity) or positive");
   require(!lid || lid_height > pour_z_top, "silo.lid_height must be above pour.z_top");
-  require(settle_ke_threshold > 0, "settle.ke_threshold must be positive (in m g d per bead)");
-  require(settle_max_time > 0, "settle.max_time must be positive");
-  require(settle_check_interval > 0, "settle.check_interval must be positive");
-  require(motion_wall == "none" || motion_wall == "cylinder" || motion_wall == "floor",
-          "motion.wall must be none, cylinder or floor");
-  require(motion_duration >= 0, "motion.duration must be 0 (no wall motion) or positive");
-  require(relax_time >= 0, "motion.relax_time must be 0 (no relaxation) or positive");
-  require(output_interval > 0, "output.interval must be positive");
-  require(frame_interval >= 0, "output.frame_interval must be 0 (final only) or positive");
-  require(slab_thickness > 0, "output.slab_thickness must be positive");
-  require(cg_width > 0, "output.cg_width must be positive (about one diameter)");
-  require(checkpoint_interval >= 0, "output.checkpoint_interval must be 0 (end only) or positive");
   // Durations and intervals become step counts (Protocol::steps_of): each must fit the range in
   // which a double counts steps exactly, so that stages and their sums stay far inside int64.
+  namespace k = scenario_keys;
   const std::pair<const char*, double> timed[] = {
-      {"settle.max_time", settle_max_time},
-      {"settle.check_interval", settle_check_interval},
-      {"motion.duration", motion_duration},
-      {"motion.relax_time", relax_time},
-      {"output.interval", output_interval},
-      {"output.frame_interval", frame_interval},
-      {"output.checkpoint_interval", checkpoint_interval}};
+      {k::settle_max_time.path, settle_max_time},
+      {k::settle_check_interval.path, settle_check_interval},
+      {k::motion_duration.path, motion_duration},
+      {k::relax_time.path, relax_time},
+      {k::output_interval.path, output_interval},
+      {k::frame_interval.path, frame_interval},
+      {k::checkpoint_interval.path, checkpoint_interval}};
   for (const auto& [key, value] : timed) {
     if (value / dt <= kMaxStageSteps) continue;
     std::ostringstream msg;
@@ -369,7 +362,6 @@ void Scenario::validate() const {
         << " tau; the largest allowed is " << kMaxStageSteps * dt << " tau (2^53 steps)";
     throw ScenarioError(msg.str());
   }
-  require(threads >= 0, "threads must be 0 (OpenMP default) or positive");
   const double tc = contact_time();
   if (!force_dt && dt > tc / 10.0) {
     std::ostringstream msg;
@@ -421,17 +413,25 @@ std::string scenario_keys_help() {
   return out.str();
 }
 
-SimulationSettings Scenario::simulation_settings() const {
-  SimulationSettings s;
-  s.dt = dt;
-  s.gravity = Vec3(0, 0, -gravity);
-  s.contact = contact;
-  s.walls[0] = Wall{WallKind::kFloor, true, 0.0, Vec3::Zero(), mu_floor};
-  s.walls[1] = Wall{WallKind::kCylinder, true, silo_radius, Vec3::Zero(), mu_cylinder};
-  s.walls[2] = Wall{WallKind::kLid, lid, lid_height, Vec3::Zero(), mu_lid};
-  s.skin = skin;
-  s.sort_every = sort_every;
-  return s;
+std::string resolved_header() { return "# " + version_line(); }
+
+std::string Scenario::resolved_text() const { return resolved_header() + "\n" + to_toml(); }
+
+std::string_view to_string(MovingWall wall) {
+  switch (wall) {
+    case MovingWall::cylinder:
+      return "cylinder";
+    case MovingWall::floor:
+      return "floor";
+    default:
+      return "none";
+  }
+}
+
+std::optional<MovingWall> parse_moving_wall(std::string_view name) {
+  for (MovingWall wall : {MovingWall::none, MovingWall::cylinder, MovingWall::floor})
+    if (to_string(wall) == name) return wall;
+  return std::nullopt;
 }
 
 std::string default_scenario_toml() {

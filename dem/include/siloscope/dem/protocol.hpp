@@ -13,6 +13,7 @@
 #include "siloscope/dem/measure.hpp"
 #include "siloscope/dem/pour.hpp"
 #include "siloscope/dem/scenario.hpp"
+#include "siloscope/dem/stage.hpp"
 
 namespace siloscope::dem {
 
@@ -118,7 +119,7 @@ class Interrupted : public std::runtime_error {
 
 // The protocol's own position, saved with every checkpoint.
 struct ProtocolPosition {
-  int stage = 0;  // index into Protocol::kStageNames; 4 when finished
+  int stage = 0;  // the running Stage as its index in kStages; 4 when finished
   std::int64_t stage_start_step = 0;
   std::int64_t inserted = 0;
   std::string rng_state;
@@ -128,8 +129,6 @@ struct ProtocolPosition {
 
 class Protocol {
  public:
-  static constexpr std::array<const char*, 4> kStageNames = {"pour", "settle", "motion", "relax"};
-
   // A fresh run; with initial.packing set it starts from that run file's final state.
   explicit Protocol(const Scenario& scenario);
 
