@@ -20,6 +20,7 @@
 #include "siloscope/compare/profile_file.hpp"
 #include "siloscope/compare/range.hpp"
 #include "siloscope/compare/slurm_executor.hpp"
+#include "siloscope/dem/stage.hpp"
 
 namespace fs = std::filesystem;
 using namespace siloscope::compare;
@@ -323,7 +324,8 @@ int main(int argc, char** argv) {
              "): " + std::to_string(run.started) + " run now, " +
              std::to_string(run.total - run.started) + " from the cache " + cache.cache_dir().string());
       rows = analyze_sweep(run, ensemble, analysis);
-      context.stage = ensemble.stage.empty() ? run.plan.stage : ensemble.stage;
+      context.stage = ensemble.stage.empty() ? std::string(siloscope::dem::to_string(run.plan.stage))
+                                             : ensemble.stage;
       context.packing_note = run.plan.packing_note;
       char radius_text[32];
       std::snprintf(radius_text, sizeof radius_text, "%g", run.plan.radius_fixed);

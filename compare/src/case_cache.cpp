@@ -1,4 +1,5 @@
-// Case resolution through `dem show`, hashing and running the missing cases (see case_cache.hpp).
+// Case resolution through dem's scenario library, hashing and running the missing cases (see
+// case_cache.hpp).
 #include "siloscope/compare/case_cache.hpp"
 
 #include <xxhash.h>
@@ -11,6 +12,7 @@
 
 #include "siloscope/dem/hdf5_file.hpp"
 #include "siloscope/dem/run_file.hpp"
+#include "siloscope/dem/version.hpp"
 
 namespace siloscope::compare {
 namespace fs = std::filesystem;
@@ -35,67 +37,26 @@ CaseCache::CaseCache(fs::path cache_dir, std::string dem, fs::path base_scenario
   if (!base_scenario_.empty()) base_scenario_ = fs::absolute(base_scenario_);
 }
 
-std::string CaseCache::show(const std::vector<std::string>& sets) const {
-  std::vector<std::string> argv{dem_, "show"};
-  if (!base_scenario_.empty()) argv.push_back(base_scenario_.string());
-  for (const std::string& s : sets) {
-    argv.push_back("--set");
-    argv.push_back(s);
-  }
-  const CommandOutput out = capture(argv);
-  if (out.exit_code != 0) {
-    std::string message = out.err.empty() ? out.out : out.err;
-    while (!message.empty() && (message.back() == '\n' || message.back() == '\r')) message.pop_back();
-    throw std::runtime_error("'" + dem_ + " show' refused the scenario (exit " +
-                             std::to_string(out.exit_code) + "): " + message);
-  }
-  if (out.out.empty()) throw std::runtime_error("'" + dem_ + " show' printed nothing");
-  return out.out;
+dem::Scenario CaseCache::scenario(const std::vector<std::string>& sets) const {
+  return dem::Scenario::load(base_scenario_.string(), sets);
 }
 
-bool CaseCache::dem_has_key(const std::string& key) const {
-  const CommandOutput out = capture({dem_, "keys"});
-  if (out.exit_code != 0) return false;
-  std::istringstream in(out.out);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string first;
-    if (words >> first && first == key) return true;
-  }
-  return false;
+void CaseCache::check_dem() const {
+  const CommandOutput out = capture({dem_, "--version"});
+  std::string reported = out.out;
+  while (!reported.empty() && (reported.back() == '\n' || reported.back() == '\r'))
+    reported.pop_back();
+  const std::string linked = dem::version_line();
+  if (out.exit_code == 0 && reported == linked) return;
+  throw std::runtime_error(
+      "'" + dem_ + " --version' " +
+      (out.exit_code == 0 ? "reports '" + reported + "'"
+                          : "failed (exit " + std::to_string(out.exit_code) + ")") +
+      ", but compare resolves the cases with '" + linked +
+      "': build dem and compare from the same tree, or give the matching one with --dem");
 }
 
 namespace {
-
-// What decides `dem show`'s answer for a spec: the dem executable (path, size, modification
-// time), the base scenario's text and the overrides.
-std::string spec_identity(const std::string& dem, const fs::path& base,
-                          const std::vector<std::string>& sets) {
-  std::string id = dem + "\n";
-  std::error_code ec;
-  fs::path exe = dem;
-  if (exe.filename() == exe) exe.clear();  // looked up in PATH: identified by name only
-  if (!exe.empty() && fs::exists(exe, ec)) {
-    id += std::to_string(fs::file_size(exe, ec)) + " ";
-    id += std::to_string(fs::last_write_time(exe, ec).time_since_epoch().count()) + "\n";
-  }
-  if (!base.empty()) {
-    std::ifstream in(base);
-    std::ostringstream text;
-    text << in.rdbuf();
-    id += text.str();
-  }
-  for (const std::string& s : sets) id += "\n--set " + s;
-  return id;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The resolved scenario as it decides a case's results: without its `threads` line (the thread
 // count does not change what a run computes) and with the cache directory's absolute path
@@ -105,16 +66,18 @@ std::string read_text(const fs::path& path) {
 // folder only (a cache may have been moved since the run).
 std::string canonical_scenario(const std::string& toml, const fs::path& cache_dir,
                                bool as_recorded) {
+  namespace keys = dem::scenario_keys;
   std::string root = cache_dir.string();
   while (root.size() > 1 && root.back() == '/') root.pop_back();
   std::istringstream in(toml);
   std::string line, canonical;
   while (std::getline(in, line)) {
-    if (line.rfind("threads", 0) == 0 && line.find('=') != std::string::npos) continue;
+    if (line.rfind(keys::threads.name(), 0) == 0 && line.find('=') != std::string::npos) continue;
     if (as_recorded && line.rfind('#', 0) == 0) continue;
     for (auto pos = line.find(root); pos != std::string::npos; pos = line.find(root, pos))
       line.replace(pos, root.size(), "$CACHE");
-    const std::string packing = "packing = \"", tail = "/run.h5\"";
+    const std::string packing = std::string(keys::initial_packing.name()) + " = \"",
+                      tail = "/run.h5\"";
     if (as_recorded && line.rfind(packing, 0) == 0 && line.size() > packing.size() + tail.size() &&
         line.compare(line.size() - tail.size(), tail.size(), tail) == 0) {
       const fs::path run = line.substr(packing.size(), line.size() - packing.size() - 1);
@@ -146,15 +109,6 @@ std::pair<std::string, std::string> first_difference(const std::string& a, const
   }
 }
 
-// The results revision in `dem show`'s header line ("# dem 0.1.0, results revision 2"), or -1.
-long results_revision_of(const std::string& toml) {
-  const std::string marker = "results revision ";
-  const auto header_end = toml.find('\n');
-  const auto pos = toml.find(marker);
-  if (pos == std::string::npos || pos > header_end) return -1;
-  return std::strtol(toml.c_str() + pos + marker.size(), nullptr, 10);
-}
-
 }  // namespace
 
 void CaseCache::check_run(const Case& c) const {
@@ -172,8 +126,8 @@ void CaseCache::check_run(const Case& c) const {
     throw std::runtime_error(path + " (case " + c.label + ") is not a readable run file (" +
                              e.what() + ")" + remedy);
   }
-  const long expected_revision = results_revision_of(c.toml);
-  if (expected_revision >= 0 && revision != expected_revision)
+  const long expected_revision = dem::kResultsRevision;
+  if (revision != expected_revision)
     throw std::runtime_error(path + " is not the run of its case " + c.label +
                              ": it was written by dem results revision " +
                              std::to_string(revision) + ", the case is for revision " +
@@ -191,21 +145,7 @@ void CaseCache::check_run(const Case& c) const {
 Case CaseCache::resolve(const CaseSpec& spec) const {
   Case c;
   c.label = spec.label;
-  // A spec resolved before by the same dem and base is looked up instead of asking `dem show`.
-  const fs::path memo =
-      cache_dir_ / "resolved" / content_hash(spec_identity(dem_, base_scenario_, spec.sets));
-  if (fs::exists(memo)) {
-    const std::string key = read_text(memo);
-    const fs::path scenario = cache_dir_ / key / "scenario.toml";
-    if (key.size() == 32 && fs::exists(scenario)) {
-      c.key = key;
-      c.dir = scenario.parent_path();
-      c.toml = read_text(scenario);
-      c.toml.erase(0, c.toml.find('\n') + 1);  // the label line written below
-      return c;
-    }
-  }
-  c.toml = show(spec.sets);
+  c.toml = scenario(spec.sets).resolved_text();
   c.key = content_hash(canonical_scenario(c.toml, cache_dir_, false));
   c.dir = cache_dir_ / c.key;
   fs::create_directories(c.dir);
@@ -218,10 +158,6 @@ Case CaseCache::resolve(const CaseSpec& spec) const {
     }
     fs::rename(temporary, c.scenario_path());
   }
-  fs::create_directories(memo.parent_path());
-  const fs::path temporary = memo.string() + ".tmp";
-  std::ofstream(temporary) << c.key;
-  fs::rename(temporary, memo);
   return c;
 }
 

@@ -33,6 +33,7 @@ SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, Executor
                    const RunnerOptions& runner) {
   SweepRun run;
   run.plan = plan_sweep(cache, options);
+  cache.check_dem();
   std::set<std::string> keys;
   for (const CaseSpec& spec : run.plan.packings) run.packings.push_back(cache.resolve(spec));
   for (const Case& c : run.packings) keys.insert(c.key);
@@ -68,7 +69,7 @@ SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, Executor
 
 std::vector<PointResult> analyze_sweep(const SweepRun& run, EnsembleOptions ensemble,
                                        const AnalysisOptions& analysis) {
-  if (ensemble.stage.empty()) ensemble.stage = run.plan.stage;
+  if (ensemble.stage.empty()) ensemble.stage = dem::to_string(run.plan.stage);
   std::vector<PointResult> out;
   for (std::size_t i = 0; i < run.plan.points.size(); ++i) {
     std::vector<dem::RunData> runs;
@@ -100,7 +101,9 @@ std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
     std::istringstream in(runs.back().scenario_toml);
     std::string line, key;
     while (std::getline(in, line))
-      if (line.rfind("seed", 0) != 0 && line.rfind("threads", 0) != 0) key += line + "\n";
+      if (line.rfind(dem::scenario_keys::seed.name(), 0) != 0 &&
+          line.rfind(dem::scenario_keys::threads.name(), 0) != 0)
+        key += line + "\n";
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(i);
   }
@@ -110,11 +113,12 @@ std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
     EnsembleOptions options = ensemble;
     if (options.stage.empty()) {
       const dem::RunData& r = runs[members.front()];
-      auto has = [&](const std::string& s) {
+      auto has = [&](dem::Stage stage) {
+        const std::string name(dem::to_string(stage));
         for (const std::string& n : r.stage_names)
-          if (n == s) {
+          if (n == name) {
             try {
-              r.last_sample_of(s);
+              r.last_sample_of(name);
               return true;
             } catch (const std::exception&) {
               return false;
@@ -122,7 +126,12 @@ std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
           }
         return false;
       };
-      options.stage = before_motion ? "settle" : has("relax") ? "relax" : has("motion") ? "motion" : "settle";
+      using dem::Stage;
+      const Stage stage = before_motion        ? Stage::settle
+                          : has(Stage::relax)  ? Stage::relax
+                          : has(Stage::motion) ? Stage::motion
+                                               : Stage::settle;
+      options.stage = dem::to_string(stage);
     }
     if (stage_used) *stage_used = options.stage;
     std::vector<dem::RunData> group;

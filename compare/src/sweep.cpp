@@ -16,8 +16,6 @@ std::string text(double value) {
   return std::string(buffer, r.ptr);
 }
 
-std::string set(const std::string& key, double value) { return key + "=" + text(value); }
-
 toml::value find_value(const std::string& toml_text, const std::string& table,
                        const std::string& key) {
   std::istringstream in(toml_text);
@@ -88,48 +86,42 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
   for (double mu : options.mu_w)
     if (!(mu >= 0.0)) throw std::invalid_argument("--mu " + text(mu) + ": mu_w must be >= 0");
 
+  namespace keys = dem::scenario_keys;
   std::vector<std::string> common;
-  if (options.preset) common.push_back("preset=" + *options.preset);
+  if (options.preset) common.push_back(keys::preset.set(*options.preset));
   common.insert(common.end(), options.dem_sets.begin(), options.dem_sets.end());
-  const std::string base = cache.show(common);
+  const dem::Scenario base = cache.scenario(common);
 
   SweepPlan plan;
-  plan.radius_fixed = options.radius_fixed.value_or(scenario_number(base, "silo", "radius"));
-  plan.count_fixed = options.count_fixed.value_or(scenario_number(base, "particles", "count"));
-  const bool motion = scenario_string(base, "motion", "wall") != "none" &&
-                      scenario_number(base, "motion", "duration") > 0.0;
-  const bool relax = scenario_number(base, "motion", "relax_time") > 0.0;
-  plan.stage = options.before_motion || !motion ? "settle" : relax ? "relax" : "motion";
+  plan.radius_fixed = options.radius_fixed.value_or(base.silo_radius);
+  plan.count_fixed = options.count_fixed.value_or(static_cast<double>(base.particle_count));
+  const bool motion =
+      keys::motion_wall.of(base) != dem::MovingWall::none && base.motion_duration > 0.0;
+  const bool relax = base.relax_time > 0.0;
+  plan.stage = options.before_motion || !motion ? dem::Stage::settle
+               : relax                          ? dem::Stage::relax
+                                                : dem::Stage::motion;
 
-  const bool dem_can_share = cache.dem_has_key("initial.packing");
   switch (options.packing) {
     case PackingMode::own:
       plan.packing_note = "every case pours its own packing (--packing own)";
       break;
     case PackingMode::shared:
-      if (!dem_can_share)
-        throw std::invalid_argument("--packing shared: this dem has no key initial.packing; "
-                                    "update dem or use --packing own");
       plan.shared_packing = true;
       break;
     case PackingMode::automatic:
-      if (plan.stage == "settle")
+      if (plan.stage == dem::Stage::settle)
         plan.packing_note = "every case pours its own packing (profiles before wall motion)";
-      else if (!dem_can_share)
-        plan.packing_note = "every case pours its own packing (dem has no initial.packing)";
       else
         plan.shared_packing = true;
       break;
   }
-  const double packing_mu = options.packing_mu_w.value_or(scenario_number(base, "walls", "mu_cylinder"));
+  const double packing_mu = options.packing_mu_w.value_or(base.mu_cylinder);
   if (plan.shared_packing)
     plan.packing_note = "all mu_w start from one poured packing per (d, seed), poured at mu_w = " +
                         text(packing_mu);
 
-  const double k_n = scenario_number(base, "contact", "k_n");
-  const double k_t = scenario_number(base, "contact", "k_t");
-  const double gamma_n = scenario_number(base, "contact", "gamma_n");
-  const double gamma_t = scenario_number(base, "contact", "gamma_t");
+  const dem::ContactParameters& contact = base.contact;
 
   // The keys fixed by the bead size and seed, shared by a packing and the cases poured from it.
   auto geometry = [&](double d, std::uint64_t seed) {
@@ -145,14 +137,14 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
       throw std::invalid_argument("--d " + text(d) + ": only " + text(count) +
                                   " beads at fixed fill (--count " + text(plan.count_fixed) +
                                   " for d = 1); raise --count");
-    sets.push_back(set("silo.radius", radius));
-    sets.push_back(set("particles.count", count));
-    sets.push_back("seed=" + std::to_string(seed));
+    sets.push_back(keys::silo_radius.set(radius));
+    sets.push_back(keys::particle_count.set(static_cast<std::int64_t>(count)));
+    sets.push_back(keys::seed.set(seed));
     if (options.scaling == Scaling::fixed_material && d != 1.0) {
-      sets.push_back(set("contact.k_n", k_n / d));
-      sets.push_back(set("contact.k_t", k_t / d));
-      sets.push_back(set("contact.gamma_n", gamma_n / std::sqrt(d)));
-      sets.push_back(set("contact.gamma_t", gamma_t / std::sqrt(d)));
+      sets.push_back(keys::contact_k_n.set(contact.k_n / d));
+      sets.push_back(keys::contact_k_t.set(contact.k_t / d));
+      sets.push_back(keys::contact_gamma_n.set(contact.gamma_n / std::sqrt(d)));
+      sets.push_back(keys::contact_gamma_t.set(contact.gamma_t / std::sqrt(d)));
     }
     return sets;
   };
@@ -166,8 +158,8 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
       for (int s = 0; s < options.seeds; ++s) {
         const std::uint64_t seed = options.first_seed + static_cast<std::uint64_t>(s);
         CaseSpec p{"packing " + seed_label(d, seed), geometry(d, seed)};
-        p.sets.push_back(set("walls.mu_cylinder", packing_mu));
-        p.sets.push_back("motion.wall=none");
+        p.sets.push_back(keys::mu_cylinder.set(packing_mu));
+        p.sets.push_back(keys::motion_wall.set(dem::MovingWall::none));
         packing_index.push_back(plan.packings.size());
         plan.packings.push_back(std::move(p));
       }
@@ -176,11 +168,13 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
       for (int s = 0; s < options.seeds; ++s) {
         const std::uint64_t seed = options.first_seed + static_cast<std::uint64_t>(s);
         CaseSpec spec{"mu_w=" + text(mu) + " " + seed_label(d, seed), geometry(d, seed)};
-        spec.sets.push_back(set("walls.mu_cylinder", mu));
-        if (options.wall_velocity) spec.sets.push_back(set("motion.velocity", *options.wall_velocity));
+        spec.sets.push_back(keys::mu_cylinder.set(mu));
+        if (options.wall_velocity)
+          spec.sets.push_back(keys::motion_velocity.set(*options.wall_velocity));
         // Analysed at the end of settle: a motion stage would only cost time, and without it a
         // case at the packing's mu_w is the same case as its shared packing (one cache entry).
-        if (plan.stage == "settle") spec.sets.push_back("motion.wall=none");
+        if (plan.stage == dem::Stage::settle)
+          spec.sets.push_back(keys::motion_wall.set(dem::MovingWall::none));
         point.seeds.push_back(std::move(spec));
       }
       plan.points.push_back(std::move(point));
@@ -194,8 +188,8 @@ void attach_packings(SweepPlan& plan, const std::vector<Case>& packings) {
   if (!plan.shared_packing) return;
   for (std::size_t i = 0; i < plan.points.size(); ++i)
     for (std::size_t s = 0; s < plan.points[i].seeds.size(); ++s)
-      plan.points[i].seeds[s].sets.push_back(
-          "initial.packing=" + packings.at(plan.packing_of[i].at(s)).run_path().string());
+      plan.points[i].seeds[s].sets.push_back(dem::scenario_keys::initial_packing.set(
+          packings.at(plan.packing_of[i].at(s)).run_path().string()));
 }
 
 }  // namespace siloscope::compare

@@ -1,6 +1,6 @@
 // The case cache: an identical sweep starts no DEM run, a changed parameter starts exactly the
 // cases it changes, a removed run file is re-run, a failing run is reported. dem `run` is a fake
-// that records its calls (resolution goes through the real `dem show`).
+// that records its calls (resolution goes through dem's scenario library, in-process).
 #include "siloscope/compare/case_cache.hpp"
 
 #include <gtest/gtest.h>
@@ -72,18 +72,43 @@ TEST_F(Cache, ChangedParameterStartsExactlyTheChangedCases) {
   EXPECT_EQ(runs(), 14u);
 }
 
-TEST_F(Cache, AnotherResultsRevisionOfDemStartsEveryCaseAgain) {
+TEST_F(Cache, DemOfAnotherResultsRevisionIsRefusedBeforeAnyRun) {
   ASSERT_EQ(sweep(), 4u);
-  // The same dem, except that `dem show` reports another results revision: an engine whose
-  // results differ must not be served the cases of this one.
+  // The same dem, except that it reports another results revision: a stale binary would run the
+  // cases under another engine than their keys (resolved with the linked library) name.
   const fs::path revised = dir_ / "revised-dem";
-  std::ofstream(revised) << "#!/bin/sh\nif [ \"$1\" = show ]; then '" << dem_.string()
-                         << "' \"$@\" | sed 's/results revision [0-9]*/results revision 999/'; else exec '"
-                         << dem_.string() << "' \"$@\"; fi\n";
+  std::ofstream(revised)
+      << "#!/bin/sh\nif [ \"$1\" = --version ]; then '" << dem_.string()
+      << "' \"$@\" | sed 's/results revision [0-9]*/results revision 999/'; else exec '"
+      << dem_.string() << "' \"$@\"; fi\n";
   fs::permissions(revised, fs::perms::owner_all);
   const sc::CaseCache cache(dir_ / "results", revised.string(), base_);
-  EXPECT_EQ(sc::run_sweep(cache, options_, {2, false, "runs"}).started, 4u);
-  EXPECT_EQ(runs(), 8u);
+  try {
+    sc::run_sweep(cache, options_, {2, false, "runs"});
+    FAIL() << "a dem of another results revision was used";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--version' reports 'dem 0.1.0, results revision 999', but compare "
+                        "resolves the cases with 'dem 0.1.0, results revision"),
+              std::string::npos)
+        << what;
+  }
+  EXPECT_EQ(runs(), 4u);
+  // The matching dem serves the cached cases.
+  EXPECT_EQ(sweep(), 0u);
+}
+
+TEST_F(Cache, KeysAreTheResolvedScenarioTextOfDemShow) {
+  // The in-process resolution is what `dem show` prints: the keys of cases cached by a compare
+  // that asked `dem show` stay valid.
+  const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
+  const sc::SweepPlan plan = sc::plan_sweep(cache, options_);
+  const sc::CaseSpec& spec = plan.points[1].seeds[1];
+  std::vector<std::string> argv{sc::testing::real_dem(), "show", base_.string()};
+  for (const std::string& set : spec.sets) argv.insert(argv.end(), {"--set", set});
+  const sc::CommandOutput shown = sc::capture(argv);
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_EQ(cache.resolve(spec).toml, shown.out);
 }
 
 TEST_F(Cache, InterruptedSweepResumes) {
@@ -168,12 +193,6 @@ TEST_F(Cache, FailedRunNamesTheCaseAndItsLog) {
 }
 
 TEST_F(Cache, SharedPackingIsRunOncePerSeed) {
-  {
-    // The key is dem's (scenario.cpp): a lookup that failed would make every sweep pour its own.
-    const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
-    ASSERT_TRUE(cache.dem_has_key("initial.packing"));
-    EXPECT_FALSE(cache.dem_has_key("initial.no_such_key"));
-  }
   options_.packing = sc::PackingMode::shared;
   EXPECT_EQ(sweep(), 2u + 4u);  // two packings, then 2 mu_w x 2 seeds
   options_.mu_w = {0.2, 0.4, 0.6};
@@ -192,7 +211,7 @@ TEST_F(Cache, BadSweepInputIsRefused) {
   EXPECT_THROW(sc::plan_sweep(cache, options_), std::runtime_error);
   const sc::CaseCache missing(dir_ / "results", (dir_ / "no-dem").string(), base_);
   options_.dem_sets.clear();
-  EXPECT_THROW(sc::plan_sweep(missing, options_), std::runtime_error);
+  EXPECT_THROW(sc::run_sweep(missing, options_, {1, false, "runs"}), std::runtime_error);
 }
 
 namespace {
@@ -233,8 +252,6 @@ TEST_F(Cache, BeadSizesScaleRadiusCountAndStiffness) {
 }
 
 TEST_F(Cache, BeforeMotionCaseAtThePackingFrictionIsThePacking) {
-  const sc::CaseCache cache(dir_ / "results", dem_.string(), base_);
-  ASSERT_TRUE(cache.dem_has_key("initial.packing"));
   options_.mu_w = {0.5};  // the base scenario's mu_cylinder, at which packings are poured
   options_.packing = sc::PackingMode::shared;
   ASSERT_EQ(sweep(), 2u + 2u);

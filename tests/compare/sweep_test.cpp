@@ -56,7 +56,7 @@ sc::AnalysisOptions small_window() {
 }  // namespace
 
 TEST_F(TinySweep, EnsembleFitsAndOutputs) {
-  ASSERT_EQ(run_->plan.stage, "settle");
+  ASSERT_EQ(run_->plan.stage, siloscope::dem::Stage::settle);
   ASSERT_EQ(run_->cases.size(), 1u);
   ASSERT_EQ(run_->cases[0].size(), 2u);
   const std::vector<sc::PointResult> rows = sc::analyze_sweep(*run_, {}, small_window());
@@ -92,7 +92,7 @@ TEST_F(TinySweep, EnsembleFitsAndOutputs) {
   EXPECT_EQ(c.predictions.size(), 3u);
   EXPECT_TRUE(c.predictions[2].defined);  // Walker needs mu_w <= mu: 0.5 <= 0.5
   sc::ReportContext context;
-  context.stage = run_->plan.stage;
+  context.stage = siloscope::dem::to_string(run_->plan.stage);
   for (sc::Format f : {sc::Format::markdown, sc::Format::csv, sc::Format::json}) {
     const std::string table = sc::format_table(rows, context, f);
     EXPECT_NE(table.find(c.verdict), std::string::npos) << table;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "siloscope/compare/case_cache.hpp"
+#include "siloscope/dem/stage.hpp"
 
 namespace siloscope::compare {
 
@@ -23,8 +24,8 @@ std::string_view to_string(Scaling scaling);
 Scaling parse_scaling(std::string_view name);
 
 // shared: one poured packing per (d, seed) (dem key initial.packing), every mu_w case starts
-//   from it (the paper's protocol); own: every case pours itself; automatic: shared when dem
-//   knows initial.packing and the profile is taken after wall motion, otherwise own.
+//   from it (the paper's protocol); own: every case pours itself; automatic: shared when the
+//   profile is taken after wall motion, otherwise own.
 enum class PackingMode { automatic, shared, own };
 std::string_view to_string(PackingMode mode);
 PackingMode parse_packing_mode(std::string_view name);
@@ -39,7 +40,7 @@ struct SweepOptions {
   std::optional<double> count_fixed;   // beads for d = 1; N(d) = round(count / d^3)
   std::optional<std::string> preset;
   std::optional<double> wall_velocity;  // motion.velocity
-  bool before_motion = false;           // analyse the end of "settle": no motion stage is run
+  bool before_motion = false;           // analyse the end of settle: no motion stage is run
   Scaling scaling = Scaling::similarity;
   PackingMode packing = PackingMode::automatic;
   std::optional<double> packing_mu_w;  // wall friction of the shared pour (default: the base's)
@@ -61,11 +62,12 @@ struct SweepPlan {
   std::vector<CaseSpec> packings;
   std::vector<CasePoint> points;
   std::vector<std::vector<std::size_t>> packing_of;  // [point][seed]
-  std::string stage;                                  // the stage whose end is analysed
+  dem::Stage stage = dem::Stage::settle;             // the stage whose end is analysed
   double radius_fixed = 0.0, count_fixed = 0.0;
 };
 
-// Builds the specs (no DEM run): reads the base scenario through `dem show` for the defaults.
+// Builds the specs (no DEM run): resolves the base scenario (with --preset and --dem-set) for
+// the defaults.
 // Throws std::invalid_argument for an empty mu_w or d list, seeds < 1, a d <= 0, an R/d below 1.5
 // or a bead count below 10.
 SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options);
