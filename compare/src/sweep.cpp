@@ -69,6 +69,10 @@ double scenario_number(const std::string& toml_text, const std::string& table,
                            " is not a number");
 }
 
+double scenario_number(const std::string& toml_text, const dem::ScenarioKey<double>& key) {
+  return scenario_number(toml_text, std::string(key.table()), std::string(key.name()));
+}
+
 std::string scenario_string(const std::string& toml_text, const std::string& table,
                             const std::string& key) {
   const toml::value v = find_value(toml_text, table, key);

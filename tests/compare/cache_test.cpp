@@ -109,6 +109,8 @@ TEST_F(Cache, KeysAreTheResolvedScenarioTextOfDemShow) {
   const sc::CommandOutput shown = sc::capture(argv);
   ASSERT_EQ(shown.exit_code, 0) << shown.err;
   EXPECT_EQ(cache.resolve(spec).toml, shown.out);
+  EXPECT_EQ(sc::scenario_number(shown.out, siloscope::dem::scenario_keys::mu_cylinder),
+            plan.points[1].mu_w);
 }
 
 TEST_F(Cache, InterruptedSweepResumes) {

@@ -1,10 +1,13 @@
 // Scenario input errors name the key and the fix; presets and overrides resolve as documented.
+#include "siloscope/dem/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "siloscope/dem/pour.hpp"
-#include "siloscope/dem/scenario.hpp"
+#include "siloscope/dem/stage.hpp"
+#include "siloscope/dem/version.hpp"
 
 using namespace siloscope::dem;
 
@@ -111,4 +114,48 @@ TEST(Scenario, PourPlacesTheRequestedBatchWithoutOverlap) {
     for (std::size_t j = i + 1; j < p.size(); ++j)
       ASSERT_GE((p.position[i] - p.position[j]).norm(), 1.0);
   }
+}
+
+TEST(ScenarioKeys, OverridesFromTypedKeysReadBackBitForBit) {
+  namespace k = scenario_keys;
+  const double mu = 0.1 + 0.2;  // 0.30000000000000004: needs all 17 digits
+  const Scenario s = Scenario::resolve(
+      "", "t",
+      {k::mu_cylinder.set(mu), k::particle_count.set(123), k::seed.set(4611686018427387904ull),
+       k::lid.set(true), k::motion_wall.set(MovingWall::floor), k::initial_packing.set("a b.h5")});
+  EXPECT_EQ(k::mu_cylinder.of(s), mu);
+  EXPECT_EQ(k::particle_count.of(s), 123);
+  EXPECT_EQ(s.seed, 4611686018427387904ull);  // 2^62
+  EXPECT_TRUE(k::lid.of(s));
+  EXPECT_EQ(k::motion_wall.of(s), MovingWall::floor);
+  EXPECT_EQ(s.motion_wall, "floor");
+  EXPECT_EQ(s.initial_packing, "a b.h5");
+  EXPECT_EQ(k::mu_cylinder.table(), "walls");
+  EXPECT_EQ(k::mu_cylinder.name(), "mu_cylinder");
+  EXPECT_EQ(k::seed.table(), "");
+  EXPECT_EQ(k::seed.name(), "seed");
+}
+
+TEST(ScenarioKeys, AKeysOwnDomainIsCheckedAndNamed) {
+  namespace k = scenario_keys;
+  EXPECT_EQ(error_of("", {k::mu_floor.set(-1.0)}), "walls.mu_floor must be non-negative");
+  EXPECT_EQ(error_of("", {k::motion_wall.path + std::string("=sideways")}),
+            "motion.wall must be none, cylinder or floor");
+  EXPECT_EQ(error_of("", {k::particle_count.set(0)}),
+            "particles.count must be a positive number of beads");
+}
+
+TEST(ScenarioKeys, ResolvedTextIsHeadedByTheEngineAndItsResultsRevision) {
+  const Scenario s = Scenario::load("", {});
+  const std::string text = s.resolved_text();
+  EXPECT_EQ(text.substr(0, text.find('\n')), "# " + version_line());
+  EXPECT_EQ(text.substr(text.find('\n') + 1), s.to_toml());
+  EXPECT_NE(version_line().find("results revision " + std::to_string(kResultsRevision)),
+            std::string::npos);
+}
+
+TEST(Stages, NamesReadBackToTheirStage) {
+  for (Stage stage : kStages) EXPECT_EQ(parse_stage(to_string(stage)), stage);
+  EXPECT_EQ(to_string(Stage::relax), "relax");
+  EXPECT_FALSE(parse_stage("fill").has_value());
 }

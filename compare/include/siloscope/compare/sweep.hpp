@@ -77,6 +77,8 @@ void attach_packings(SweepPlan& plan, const std::vector<Case>& packings);
 
 // A value from a resolved scenario TOML ("silo", "radius"); throws naming the key.
 double scenario_number(const std::string& toml, const std::string& table, const std::string& key);
+// The same by dem's typed key (scenario_keys::contact_mu).
+double scenario_number(const std::string& toml, const dem::ScenarioKey<double>& key);
 std::string scenario_string(const std::string& toml, const std::string& table,
                             const std::string& key);
 
