@@ -1,3 +1,11 @@
+# Column analysis on plain profiles (free surface, density, M_app(M_fill), momentum balance, seed
+# statistics): no engine, no run file, so that compare and the Python module can use it alone.
+add_library(siloscope_column_analysis src/column_analysis.cpp)
+add_library(Siloscope::column_analysis ALIAS siloscope_column_analysis)
+target_include_directories(siloscope_column_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(siloscope_column_analysis PUBLIC cxx_std_20)
+set_target_properties(siloscope_column_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(siloscope_dem
   src/neighbor_list.cpp
   src/simulation.cpp
@@ -43,7 +51,7 @@ foreach(isa IN LISTS siloscope_kernel_isas)
 endforeach()
 target_include_directories(siloscope_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(siloscope_dem SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(siloscope_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
+target_link_libraries(siloscope_dem PUBLIC Siloscope::column_analysis Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
                       PRIVATE toml11::toml11)
 
 add_executable(dem app/main.cpp)

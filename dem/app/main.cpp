@@ -215,9 +215,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   resume_cmd->add_option("--stop-at", stop_at, "stop again once simulated time reaches this (tau)");
 
-  CLI::App* analyze_cmd = app.add_subcommand("analyze", "summarise a run file: stages, M_app, Coulomb shares, checks");
-  std::string analyze_path;
-  analyze_cmd->add_option("run", analyze_path, "run file")->required()->check(CLI::ExistingFile);
+  CLI::App* analyze_cmd = app.add_subcommand(
+      "analyze", "summarise a run file: stages, M_app, Coulomb shares, checks; or the seeds of a case");
+  std::vector<std::string> analyze_paths;
+  analyze_cmd
+      ->add_option("run", analyze_paths,
+                   "run file; several: the seeds of one case, M_app(M_fill) as mean +- standard error")
+      ->required()
+      ->check(CLI::ExistingFile);
 
   CLI::App* import_cmd =
       app.add_subcommand("import", "bring a LAMMPS or LIGGGHTS packing in as a packing file for initial.packing");
@@ -253,7 +258,9 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run(scenario, sets, out, force, threads, stop_at);
     if (*resume_cmd) return resume(resume_out, threads, stop_at);
     if (*analyze_cmd) {
-      std::cout << summarize(read_run_file(analyze_path));
+      std::vector<RunData> runs;
+      for (const std::string& path : analyze_paths) runs.push_back(read_run_file(path));
+      std::cout << (runs.size() == 1 ? summarize(runs.front()) : summarize_seeds(runs, analyze_paths));
       return 0;
     }
     if (*import_cmd) return import(import_path, import_format, import_radius, import_units, import_out, force);

@@ -215,31 +215,17 @@ CoarseGrainedProfile coarse_grain(const Simulation& sim, const std::vector<doubl
 }
 
 MomentumBalance momentum_balance(const SlabProfiles& profile, const SlabGrid& grid, double radius,
-                                 double gravity, double grain_density, double floor_force) {
-  MomentumBalance mb;
-  const std::size_t n = profile.sigma_zz.size();
-  mb.residual.assign(n, NAN);
-  const double area = M_PI * radius * radius;
-  mb.floor_stress_force = floor_force / area;
-  if (n >= 2) mb.floor_stress_profile = 1.5 * profile.sigma_zz[0] - 0.5 * profile.sigma_zz[1];
-  // The column: slabs whose volume fraction is at least half of the densest slab's.
-  double phi_max = 0.0;
-  for (double phi : profile.volume_fraction) phi_max = std::max(phi_max, phi);
-  double sum_sq = 0.0, bulk = 0.0;
-  int count = 0;
-  for (std::size_t k = 1; k + 1 < n; ++k) {
-    if (profile.volume_fraction[k - 1] < 0.5 * phi_max || profile.volume_fraction[k + 1] < 0.5 * phi_max)
-      continue;
-    const double rho = profile.volume_fraction[k] * grain_density;
-    const double d_sigma_dz = (profile.sigma_zz[k + 1] - profile.sigma_zz[k - 1]) / (2.0 * grid.dz);
-    // d sigma/dh = -d sigma/dz (h is depth)
-    mb.residual[k] = -d_sigma_dz - rho * gravity + 2.0 / radius * profile.tau_rz_wall[k];
-    sum_sq += mb.residual[k] * mb.residual[k];
-    bulk += rho * gravity;
-    ++count;
-  }
-  if (count > 0) mb.rms_relative = std::sqrt(sum_sq / count) / (bulk / count);
-  return mb;
+                                 double gravity, double diameter, double bead_mass,
+                                 double floor_force) {
+  std::vector<double> z(static_cast<std::size_t>(grid.count));
+  for (int k = 0; k < grid.count; ++k) z[k] = grid.z0 + (k + 0.5) * grid.dz;
+  const ColumnProfile column{z, profile.volume_fraction, profile.sigma_zz, profile.tau_rz_wall,
+                             radius, gravity, grain_density(bead_mass, diameter)};
+  const auto& phi = profile.volume_fraction;
+  // Before the first bead is in, there is no surface; the balance then has nothing to check.
+  const bool empty = phi.empty() || !(*std::max_element(phi.begin(), phi.end()) > 0.0);
+  return momentum_balance(column, empty ? grid.z0 : free_surface(z, phi, kSurfaceFraction, diameter).z,
+                          floor_force);
 }
 
 }  // namespace siloscope::dem

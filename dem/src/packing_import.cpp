@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "siloscope/dem/column_analysis.hpp"
 #include "siloscope/dem/hdf5_file.hpp"
 #include "siloscope/dem/scenario.hpp"
 #include "siloscope/dem/version.hpp"
@@ -250,7 +251,7 @@ ForeignPacking read_dump(const std::string& path) {
       p.radius.push_back(a);
       p.velocity.push_back(p.has_velocity ? Vec3(v[*vx], v[*vy], v[*vz]) : Vec3::Zero());
       p.angular_velocity.push_back(p.has_angular_velocity ? Vec3(v[*wx], v[*wy], v[*wz]) : Vec3::Zero());
-      if (mass) p.density.push_back(v[*mass] / (M_PI / 6.0 * 8.0 * a * a * a));
+      if (mass) p.density.push_back(v[*mass] / (kBeadVolumePerDiameterCubed * 8.0 * a * a * a));
     }
     last = std::move(p);
     any = true;

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "siloscope/dem/column_analysis.hpp"
+
 namespace siloscope::dem {
 
 Pourer::Pourer(const Scenario& scenario)
@@ -15,7 +17,7 @@ Pourer::Pourer(const Scenario& scenario)
   // The batch fills the region pi (R - a)^2 (z_top - z_bottom) at pour.volume_fraction.
   const double volume = M_PI * std::pow(scenario.silo_radius - a, 2) *
                         (scenario.pour_z_top - scenario.pour_z_bottom);
-  const double bead = M_PI * std::pow(scenario.diameter, 3) / 6.0;
+  const double bead = bead_volume(scenario.diameter);
   batch_capacity_ = static_cast<std::int64_t>(scenario.pour_volume_fraction * volume / bead + 1e-9);
   if (batch_capacity_ < 1) {
     throw ScenarioError("pour region (pour.z_bottom to pour.z_top, radius silo.radius) holds no "

@@ -73,7 +73,7 @@ Protocol::Protocol(const Scenario& scenario)
     stages_.push_back({"pour", sim_.step_index(), sim_.time(), "from packing " + scenario_.initial_packing});
   }
   // Slabs from the floor to well above the column expected at volume fraction 0.6.
-  const double bead = M_PI * std::pow(scenario_.diameter, 3) / 6.0;
+  const double bead = bead_volume(scenario_.diameter);
   const double column = scenario_.particle_count * bead /
                         (0.6 * M_PI * scenario_.silo_radius * scenario_.silo_radius);
   slabs_.z0 = 0.0;
@@ -138,9 +138,8 @@ void Protocol::sample() {
   const CoarseGrainedProfile cg = coarse_grain(sim_, centres, scenario_.cg_width);
   s.sigma_zz_cg = cg.sigma_zz;
   s.volume_fraction_cg = cg.volume_fraction;
-  const double grain_density = scenario_.mass / (M_PI / 6.0 * std::pow(scenario_.diameter, 3));
   const MomentumBalance mb = momentum_balance(s.profile, slabs_, scenario_.silo_radius,
-                                              scenario_.gravity, grain_density,
+                                              scenario_.gravity, scenario_.diameter, scenario_.mass,
                                               -sim_.wall_load(WallKind::kFloor).force.z());
   s.momentum_residual = mb.rms_relative;
   s.floor_stress_force = mb.floor_stress_force;

@@ -14,6 +14,8 @@
 #include <toml.hpp>
 #include <variant>
 
+#include "siloscope/dem/column_analysis.hpp"
+
 namespace siloscope::dem {
 namespace {
 
@@ -249,13 +251,13 @@ Scenario Scenario::resolve(const std::string& toml_text, const std::string& sour
   // tall, so beads arrive in batches that land gently (as LAMMPS fix pour does). One tall region
   // holding every bead (the paper's z = 280) drops a dense slug that rebounds and can lock the
   // wall friction the wrong way: a floor force above the weight (seen at N = 600, R = 3).
-  const double bead_volume = M_PI * std::pow(s.diameter, 3) / 6.0;
+  const double bead = bead_volume(s.diameter);
   const double inner = s.silo_radius - 0.5 * s.diameter;
-  const double column = s.particle_count * bead_volume / (0.6 * M_PI * s.silo_radius * s.silo_radius);
+  const double column = s.particle_count * bead / (0.6 * M_PI * s.silo_radius * s.silo_radius);
   if (!given.count("pour.z_bottom")) s.pour_z_bottom = 1.15 * column + 2.0 * s.diameter;
   if (!given.count("pour.z_top") && inner > 0 && s.pour_volume_fraction > 0) {
     const double all_at_once =
-        1.01 * s.particle_count * bead_volume / (s.pour_volume_fraction * M_PI * inner * inner);
+        1.01 * s.particle_count * bead / (s.pour_volume_fraction * M_PI * inner * inner);
     const double cap = std::max(10.0 * s.diameter, 2.0 * s.silo_radius);
     s.pour_z_top = s.pour_z_bottom + std::max(s.diameter, std::min(all_at_once, cap));
   }

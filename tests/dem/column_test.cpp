@@ -53,11 +53,11 @@ TEST(Column, FrictionlessWallsPutTheWholeWeightOnTheFloor) {
   const SlabGrid& grid = protocol.slabs();
   const SlabProfiles prof = measure_slabs(sim, grid);
   const double area = M_PI * 3.0 * 3.0;
-  const double grain_density = 6.0 / M_PI;
+  const double rho_grain = grain_density(1.0, 1.0);
   double weight_above = 0.0, worst = 0.0, bulk = 0.0;
   int used = 0;
   for (int k = grid.count - 1; k >= 0; --k) {
-    const double slab_weight = prof.volume_fraction[k] * grain_density * area * grid.dz;
+    const double slab_weight = prof.volume_fraction[k] * rho_grain * area * grid.dz;
     // Hydrostatic stress at the slab centre: the weight above it, half of its own included.
     const double expected = (weight_above + 0.5 * slab_weight) / area;
     weight_above += slab_weight;
@@ -69,7 +69,7 @@ TEST(Column, FrictionlessWallsPutTheWholeWeightOnTheFloor) {
   ASSERT_GT(used, 8);
   EXPECT_LT(worst, 0.05 * bulk) << "largest deviation from the weight above, m g/d^2";
   // The floor force and the profile extrapolated to the floor agree.
-  const MomentumBalance mb = momentum_balance(prof, grid, 3.0, 1.0, grain_density,
+  const MomentumBalance mb = momentum_balance(prof, grid, 3.0, 1.0, 1.0, 1.0,
                                               -sim.wall_load(WallKind::kFloor).force.z());
   EXPECT_NEAR(mb.floor_stress_profile, mb.floor_stress_force, 0.02 * mb.floor_stress_force);
   EXPECT_LT(mb.rms_relative, 0.3);

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "siloscope/dem/column_analysis.hpp"
 #include "siloscope/dem/simulation.hpp"
 
 namespace siloscope::dem {
@@ -67,16 +68,10 @@ struct CoarseGrainedProfile {
 };
 CoarseGrainedProfile coarse_grain(const Simulation& sim, const std::vector<double>& z, double width);
 
-// The built-in check d sigma_zz/dh = rho g - (2/R) tau_rz on slab profiles (centred differences
-// inside the column), and the floor stress from the floor force against the profile's value
-// extrapolated to z = 0.
-struct MomentumBalance {
-  std::vector<double> residual;   // per slab, m g/d^2 (NaN where not evaluated)
-  double rms_relative = 0.0;      // RMS residual over rho_bulk g, inside the column
-  double floor_stress_force = 0.0;    // floor force / (pi R^2)
-  double floor_stress_profile = 0.0;  // profile extrapolated to the floor
-};
+// The momentum balance of column_analysis.hpp on slab profiles (the run's diagnostic), with the
+// free surface found by its rule; no residual (rms 0) while the column is empty.
 MomentumBalance momentum_balance(const SlabProfiles& profile, const SlabGrid& grid, double radius,
-                                 double gravity, double grain_density, double floor_force);
+                                 double gravity, double diameter, double bead_mass,
+                                 double floor_force);
 
 }  // namespace siloscope::dem
