@@ -16,6 +16,7 @@ set_target_properties(siloscope_compare_core PROPERTIES POSITION_INDEPENDENT_COD
 
 add_library(siloscope_compare
   src/analysis.cpp
+  src/verdict.cpp
   src/case_cache.cpp
   src/default_scenario.cpp
   src/ensemble.cpp

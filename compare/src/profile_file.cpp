@@ -166,7 +166,7 @@ ExternalProfile read_ave_chunk(const std::string& path, std::ifstream& in, const
     if (std::abs(rows[k][coord] - rows[k - 1][coord] - dz) > 1e-9 * dz)
       throw std::invalid_argument(path + ": the bins are not evenly spaced at chunk " + std::to_string(k + 1));
   const double slab_volume = std::numbers::pi * p.radius * p.radius * dz;
-  const double bead_volume = std::numbers::pi / 6.0;  // d = 1
+  const double bead_volume = dem::bead_volume(1.0);
   for (const auto& row : rows) {
     p.position.push_back(row[coord]);
     const double total = options.chunk_value == ChunkValue::sum ? row[stress] : row[stress] * row[count];
@@ -245,7 +245,7 @@ Ensemble make_profile_ensemble(const std::vector<ExternalProfile>& seeds, const 
     if (!first.by_depth) {
       if (p.phi.empty())
         throw std::invalid_argument(p.path + ": with heights z the free surface comes from phi: add a phi column, or give depths h");
-      surface = find_surface(e.z, phi, options.surface_fraction, e.diameter).z;
+      surface = dem::free_surface(e.z, phi, options.surface_fraction, e.diameter).z;
     }
     for (std::size_t k = 0; k < rows; ++k) e.phi[k] += phi[k] / n;
     e.sigma_zz_seeds.push_back(std::move(zz));
@@ -255,9 +255,9 @@ Ensemble make_profile_ensemble(const std::vector<ExternalProfile>& seeds, const 
     e.sources.push_back(p.path);
   }
   reduce_seeds(e);
-  const double grain = 6.0 / std::numbers::pi;  // bead mass / bead volume
+  const double grain = dem::grain_density(1.0, 1.0);
   if (!first.phi.empty()) {
-    e.phi_bulk = find_surface(e.z, e.phi, options.surface_fraction, e.diameter).phi_bulk;
+    e.phi_bulk = dem::free_surface(e.z, e.phi, options.surface_fraction, e.diameter).phi_bulk;
     e.rho = std::isnan(first.rho) ? e.phi_bulk * grain : first.rho;
   } else {
     if (std::isnan(first.rho))

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "siloscope/compare/profile_data.hpp"
+#include "siloscope/dem/column_analysis.hpp"
 #include "siloscope/dem/run_file.hpp"
 
 namespace siloscope::compare {
@@ -16,8 +17,8 @@ struct EnsembleOptions {
   std::string stage;
   double average_time = 0.0;    // also average the stage's samples this long before its end (tau)
   // Free surface: where phi(z), linear between slab centres, falls below this fraction of the
-  // bulk volume fraction (scanning up from the bulk).
-  double surface_fraction = 0.5;
+  // bulk volume fraction (dem/column_analysis.hpp, free_surface).
+  double surface_fraction = dem::kSurfaceFraction;
 };
 
 // Everything in the case's own units (bead diameter d = 1, bead mass m = 1, stress m g/d^2).
@@ -69,14 +70,6 @@ struct Ensemble {
 // than run files (synthetic known-answer ensembles). Throws std::invalid_argument for no seed or
 // profiles of unequal length.
 void reduce_seeds(Ensemble& ensemble);
-
-// Surface height of one phi(z) profile (see EnsembleOptions::surface_fraction) and its bulk phi.
-struct Surface {
-  double z = 0.0;
-  double phi_bulk = 0.0;
-};
-Surface find_surface(const std::vector<double>& z, const std::vector<double>& phi,
-                     double fraction, double diameter);
 
 // Reduces the seeds; paths name the files in errors. Throws std::invalid_argument for no run,
 // runs with different slab grids or silo, a missing stage, NaN/inf in a profile (naming file,
