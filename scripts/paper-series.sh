@@ -57,5 +57,6 @@ if [[ $only == all || $only == batch ]]; then
   for seed in $(seq 1 $seeds); do
     "$bin/dem" analyze "$out/batch/seed$seed.h5" > "$out/batch/seed$seed.analyze.txt"
   done
-  /usr/bin/python3 "$here/scripts/batch_curve.py" --dem "$bin/dem" "$out"/batch/seed*.h5 | tee "$out/batch/curve.txt"
+  # Over the seeds: the batch-filling curve and the final profile's M_app(M_fill), mean +- error.
+  "$bin/dem" analyze "$out"/batch/seed*.h5 | tee "$out/batch/curve.txt"
 fi

@@ -1,4 +1,5 @@
-"""Mean and standard error over seeds (axis 0), shared by the series scripts."""
+"""Mean and standard error over seeds (axis 0) for the series scripts: the rule of
+dem/column_analysis.hpp (mean_and_standard_error), on numpy arrays."""
 import numpy as np
 
 
