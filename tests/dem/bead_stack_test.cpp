@@ -47,7 +47,7 @@ TEST(BeadStack, OverlapsAndLidForceAtRestFollowHertzWithTheLoadAbove) {
   SimulationSettings s;
   s.contact = law;
   s.gravity = Vec3(0, 0, -kGravity);
-  s.dt = 1e-4;
+  s.dt = 2e-4;  // about 100 steps in the stiffest mode's period
   s.sort_every = 0;
   s.walls[0] = Wall{WallKind::kFloor, true, 0.0, Vec3::Zero(), 0.5};
   s.walls[1] = Wall{WallKind::kCylinder, true, 3.0, Vec3::Zero(), 0.5};  // far from the axis
@@ -57,7 +57,7 @@ TEST(BeadStack, OverlapsAndLidForceAtRestFollowHertzWithTheLoadAbove) {
   for (int i = 0; i < kBeads; ++i)
     sim.add_particle(Vec3(0, 0, (i + 0.5) * lid_height / kBeads), Vec3::Zero(), 0.5 * kDiameter,
                      kMass);
-  sim.run(100000);  // 10 tau
+  sim.run(30000);  // 6 tau: the slowest mode decays as exp(-4 t)
 
   std::vector<double> z(kBeads);
   for (std::size_t i = 0; i < sim.particles().size(); ++i) z[i] = sim.particles().position[i].z();
