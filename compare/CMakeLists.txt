@@ -21,6 +21,10 @@ add_library(siloscope_compare
   src/ensemble.cpp
   src/job_runner.cpp
   src/local_executor.cpp
+  src/paper_claims.cpp
+  src/paper_figures.cpp
+  src/paper_plan.cpp
+  src/paper_run.cpp
   src/pipeline.cpp
   src/plots.cpp
   src/profile_file.cpp
@@ -35,5 +39,5 @@ target_compile_features(siloscope_compare PUBLIC cxx_std_20)
 target_link_libraries(siloscope_compare PUBLIC Siloscope::compare_core Siloscope::continuum Siloscope::dem
                       PRIVATE GSL::gsl toml11::toml11 xxHash::xxhash)
 
-add_executable(compare app/main.cpp)
+add_executable(compare app/main.cpp app/paper_command.cpp)
 target_link_libraries(compare PRIVATE Siloscope::compare CLI11::CLI11)

@@ -15,6 +15,7 @@
 #include <memory>
 #include <thread>
 
+#include "paper_command.hpp"
 #include "siloscope/compare/default_scenario.hpp"
 #include "siloscope/compare/pipeline.hpp"
 #include "siloscope/compare/profile_file.hpp"
@@ -81,6 +82,8 @@ CLI::Validator whole_at_least(unsigned long long min) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string_view(argv[1]) == "paper")
+    return paper_command(argc - 1, argv + 1, default_dem());
   CLI::App app{
       "Siloscope compare: DEM silo columns against Janssen-type continuum theory.\n"
       "Runs (or finds in its cache) one DEM case per (mu_w, d, seed), averages the seeds, fits\n"

@@ -9,6 +9,8 @@ add_executable(compare_tests
   coverage_test.cpp
   fault_test.cpp
   fit_test.cpp
+  paper_claims_test.cpp
+  paper_plan_test.cpp
   profile_file_test.cpp
   range_test.cpp
   statistics_test.cpp

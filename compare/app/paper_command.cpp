@@ -1,0 +1,89 @@
+// `compare paper`: the paper's Figs. 2-5 and its claims as one command (compare/README.md).
+#include "paper_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "siloscope/compare/paper_plan.hpp"
+#include "siloscope/compare/paper_run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace siloscope::compare {
+
+int paper_command(int argc, char** argv, const std::string& default_dem) {
+  CLI::App app{
+      "compare paper: the paper's experiments (Figs. 2-5) on the case cache, and a verdict on "
+      "each\n"
+      "of its six claims. --dry-run prints the cases and their estimated CPU time only."};
+  app.name("compare paper");
+  std::string figure = "all", scale_name = "paper", format = "markdown", results = "results/paper";
+  std::string cache_dir, dem = default_dem, gnuplot = "gnuplot";
+  int seeds = 5;
+  std::uint64_t first_seed = 1;
+  std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
+  bool dry_run = false, cached_only = false;
+  app.add_option("--figure", figure, "2, 3, 4, 5, claims or all")->capture_default_str();
+  app.add_option("--scale", scale_name, "paper (the paper's set-up) or reduced (about an hour)")
+      ->capture_default_str();
+  app.add_option("--seeds", seeds, "independent packings per point")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--first-seed", first_seed, "seed of the first packing")->capture_default_str();
+  app.add_flag("--dry-run", dry_run, "print the cases and their estimated CPU time, run nothing");
+  app.add_flag("--cached-only", cached_only,
+               "run no DEM case: draw the figures and claims from the cases already cached");
+  app.add_option("--format", format, "markdown or json")->capture_default_str();
+  app.add_option("--results", results, "results directory: figN/, claims.md")
+      ->capture_default_str();
+  app.add_option("--cache", cache_dir, "DEM case cache (default: RESULTS/cases); may be shared");
+  app.add_option("--jobs,-j", jobs, "dem processes at once")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{4096}));
+  app.add_option("--dem", dem, "dem executable")->capture_default_str();
+  app.add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "compare: error: %s (see compare paper --help)\n", e.what());
+    return 1;
+  }
+  try {
+    if (format != "markdown" && format != "json")
+      throw std::invalid_argument("--format '" + format + "': use markdown or json");
+    const PaperPlan plan = plan_paper(paper_scale(scale_name), figure, seeds, first_seed);
+    if (dry_run) {
+      std::cout << format_plan(plan, format);
+      return 0;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path dir = results;
+    fs::create_directories(dir);
+    const CaseCache cache(cache_dir.empty() ? dir / "cases" : fs::path(cache_dir), dem, {});
+    RunnerOptions runner;
+    runner.parallel = jobs;
+    runner.progress = progress_wanted();
+    LocalExecutor executor(1);
+    const PaperRun run = run_paper(cache, plan, executor, runner, cached_only);
+    std::fprintf(stderr, "compare: %zu DEM cases: %zu run now, the rest from the cache %s\n",
+                 plan.cases.size(), run.started, cache.cache_dir().c_str());
+    std::cout << write_paper_results(run, dir, gnuplot, figure == "all" || figure == "claims");
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "compare: wrote %s in %.1f s\n", dir.c_str(), wall);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "compare: %s\n", e.what());
+    return 128 + e.signal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "compare: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace siloscope::compare

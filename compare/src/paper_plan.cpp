@@ -1,0 +1,319 @@
+// The paper's figures as DEM cases, and their cost (see paper_plan.hpp).
+#include "siloscope/compare/paper_plan.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace siloscope::compare {
+namespace {
+
+std::string text(double value) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, r.ptr);
+}
+
+std::string fixed(double value, int digits) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+std::string set(const std::string& key, double value) { return key + "=" + text(value); }
+
+// The geometry of one bead size, in that bead's own units (d = 1).
+struct Geometry {
+  double radius, fill_height, z_top, z_bottom;
+  long count, capacity;
+};
+
+Geometry geometry_of(const PaperScale& s, double d) {
+  Geometry g{};
+  g.radius = s.radius / d;
+  if (g.radius < 1.5)
+    throw std::invalid_argument("--scale " + s.name + ": d = " + text(d) + " gives R/d = " +
+                                text(g.radius) + ", below 1.5; use a larger silo");
+  g.fill_height = s.fill_diameters * 2.0 * s.radius / d;
+  g.count = paper_particle_count(s, d);
+  g.z_top = s.drop_height / d;
+  // dem's default bottom of the insertion region: above the column expected at phi = 0.6.
+  const double bead_volume = M_PI / 6.0;
+  const double column = g.count * bead_volume / (0.6 * M_PI * g.radius * g.radius);
+  g.z_bottom = 1.15 * column + 2.0;
+  if (g.z_top < g.z_bottom + 1.0)
+    throw std::invalid_argument("--scale " + s.name + ": the drop height " + text(s.drop_height) +
+                                " is below the column of d = " + text(d) + "; raise it");
+  const double inner = g.radius - 0.5;
+  g.capacity = static_cast<long>(s.pour_fraction * M_PI * inner * inner * (g.z_top - g.z_bottom) /
+                                 bead_volume);
+  if (g.capacity < 1)
+    throw std::invalid_argument("--scale " + s.name +
+                                ": the insertion region holds no bead of d = " + text(d));
+  return g;
+}
+
+std::vector<std::string> common_sets(const PaperScale& s, const Geometry& g, std::uint64_t seed,
+                                     double mu_w) {
+  return {"preset=paper",
+          set("silo.radius", g.radius),
+          set("particles.count", static_cast<double>(g.count)),
+          "seed=" + std::to_string(seed),
+          set("walls.mu_cylinder", mu_w),
+          set("pour.volume_fraction", s.pour_fraction),
+          set("pour.z_top", g.z_top),
+          set("settle.ke_threshold", s.ke_threshold)};
+}
+
+void finish(PaperCase& c) {
+  c.estimated_cpu_seconds = 0.0;
+  for (const StageEstimate& st : c.stages) c.estimated_cpu_seconds += st.particle_steps;
+  c.estimated_cpu_seconds /= kParticleStepsPerCoreSecond;
+}
+
+double steps(double tau) { return std::ceil(tau / kDtTau); }
+
+// Batch filling (pour.settle_batches): each batch falls from the top of the insertion region and
+// then settles for at most settle.max_time (dem allows 2 falls + settle.max_time: the estimate
+// takes one fall, the time to reach the floor from rest at z_top, as the landing time).
+PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w, double d,
+                     std::uint64_t seed) {
+  const Geometry g = geometry_of(s, d);
+  PaperCase c;
+  c.figure = figure;
+  c.mu_w = mu_w;
+  c.diameter = d;
+  c.seed = seed;
+  c.particles = g.count;
+  long batch = static_cast<long>(std::ceil(double(g.count) / s.batches));
+  batch = std::max(1L, std::min(batch, static_cast<long>(0.95 * g.capacity)));
+  const long n_batches = (g.count + batch - 1) / batch;
+  const double fall = std::sqrt(2.0 * g.z_top);
+  const double per_batch = fall + s.batch_settle;
+  double pour_steps = 0.0;
+  for (long k = 1; k <= n_batches; ++k)
+    pour_steps += steps(per_batch) * static_cast<double>(std::min(g.count, k * batch));
+  c.stages.push_back({"pour", per_batch * n_batches, pour_steps});
+  c.stages.push_back({"settle", s.batch_settle, steps(s.batch_settle) * g.count});
+  c.spec.label =
+      "fig" + figure + " mu_w=" + text(mu_w) + " d=" + text(d) + " seed=" + std::to_string(seed);
+  c.spec.sets = common_sets(s, g, seed, mu_w);
+  c.spec.sets.push_back("pour.settle_batches=true");
+  c.spec.sets.push_back("pour.batch_size=" + std::to_string(batch));
+  c.spec.sets.push_back(set("settle.max_time", s.batch_settle));
+  c.spec.sets.push_back("motion.wall=none");
+  finish(c);
+  return c;
+}
+
+// A shared pour: batches enter whenever the insertion region is clear (a batch clears it when
+// its top has fallen from z_top to z_bottom), the last falls to the bed; the bead count grows
+// about linearly, so the pour costs about half its steps times N. Then settle.max_time at most.
+PaperCase packing_case(const PaperScale& s, double d, std::uint64_t seed) {
+  const Geometry g = geometry_of(s, d);
+  PaperCase c;
+  c.figure = "packing";
+  c.mu_w = s.packing_mu_w;
+  c.diameter = d;
+  c.seed = seed;
+  c.particles = g.count;
+  const long region_batches = (g.count + g.capacity - 1) / g.capacity;
+  const double pour =
+      (region_batches - 1) * std::sqrt(2.0 * (g.z_top - g.z_bottom)) + std::sqrt(2.0 * g.z_top);
+  c.stages.push_back({"pour", pour, steps(pour) * 0.5 * g.count});
+  c.stages.push_back({"settle", s.settle_time, steps(s.settle_time) * g.count});
+  c.spec.label = "packing d=" + text(d) + " seed=" + std::to_string(seed);
+  c.spec.sets = common_sets(s, g, seed, s.packing_mu_w);
+  c.spec.sets.push_back(set("settle.max_time", s.settle_time));
+  c.spec.sets.push_back("motion.wall=none");
+  finish(c);
+  return c;
+}
+
+// Started from a shared packing: a short settle (the packing is settled already; the contacts'
+// tangential springs start released), the wall dragged up by the travel, then the relaxation.
+PaperCase motion_case(const PaperScale& s, const std::string& figure, double mu_w, double d,
+                      std::uint64_t seed, double velocity, std::size_t packing) {
+  const Geometry g = geometry_of(s, d);
+  PaperCase c;
+  c.figure = figure;
+  c.mu_w = mu_w;
+  c.diameter = d;
+  c.seed = seed;
+  c.particles = g.count;
+  c.packing = packing;
+  const double duration = s.travel / velocity;
+  c.stages.push_back({"settle", s.restart_settle, steps(s.restart_settle) * g.count});
+  c.stages.push_back({"motion", duration, steps(duration) * g.count});
+  c.stages.push_back({"relax", s.relax_time, steps(s.relax_time) * g.count});
+  c.spec.label =
+      "fig" + figure + " mu_w=" + text(mu_w) + " d=" + text(d) + " seed=" + std::to_string(seed);
+  c.spec.sets = common_sets(s, g, seed, mu_w);
+  c.spec.sets.push_back(set("settle.max_time", s.restart_settle));
+  c.spec.sets.push_back("motion.wall=cylinder");
+  c.spec.sets.push_back(set("motion.velocity", velocity));
+  c.spec.sets.push_back(set("motion.duration", duration));
+  c.spec.sets.push_back(set("motion.relax_time", s.relax_time));
+  if (figure == "4") c.spec.sets.push_back(set("output.interval", duration / s.fig4_profiles));
+  finish(c);
+  return c;
+}
+
+}  // namespace
+
+long paper_particle_count(const PaperScale& s, double d) {
+  const double r = s.radius / d, h = s.fill_diameters * 2.0 * s.radius / d;
+  return std::lround(6.0 * s.phi_fill * r * r * h);
+}
+
+PaperScale paper_scale(const std::string& name) {
+  PaperScale s;
+  s.name = name;
+  if (name == "paper") {
+    s.rationale =
+        "the paper's set-up: R = 10 (the smallest bead's diameter, as in Landry et al., whose "
+        "methods the paper follows), filled to 6 silo diameters (44280 beads at d = 1), beads "
+        "poured at volume fraction 0.13 from z = 280, contact preset paper, dt = 1e-4 tau, the "
+        "wall dragged up at 0.001 d/tau by 0.1 d, then stopped";
+    return s;
+  }
+  if (name == "reduced") {
+    // Same protocol; the silo is 0.5 of the paper's (R/d = 5, 2.5, 1.67 at d = 1, 2, 3: the
+    // d = 4 bead does not fit, R/d would be 1.25), the drop height shrinks with it, and the wall
+    // travel is a fifth.
+    s.radius = 5.0;
+    s.drop_height = 140.0;
+    s.diameters = {1.0, 1.5, 2.0, 3.0};
+    s.batches = 5;
+    s.batch_settle = 5.0;
+    s.ke_threshold = 1e-5;
+    s.settle_time = 20.0;
+    s.restart_settle = 2.0;
+    s.travel = 0.02;
+    s.relax_time = 10.0;
+    s.rationale =
+        "the paper's protocol in a silo half as wide: R = 5, filled to 6 silo diameters (5535 "
+        "beads at d = 1), dropped from z = 140; bead sizes d = 1, 1.5, 2, 3 (R/d 5 to 1.67; d = 4 "
+        "would give R/d = 1.25); the mu_w series at d = 2 has R/d = 2.5; 5 batches of at most 5 "
+        "tau settling each, settling threshold 1e-5 m g d, wall travel 0.02 d, relaxation 10 tau";
+    return s;
+  }
+  throw std::invalid_argument("--scale '" + name + "': use paper or reduced");
+}
+
+PaperPlan plan_paper(const PaperScale& scale, const std::string& figure, int seeds,
+                     std::uint64_t first_seed) {
+  if (seeds < 1)
+    throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": need at least 1");
+  PaperPlan plan;
+  plan.scale = scale;
+  plan.seeds = seeds;
+  if (figure == "all" || figure == "claims")
+    plan.figures = {"2", "3", "4", "5"};
+  else if (figure == "2" || figure == "3" || figure == "4" || figure == "5")
+    plan.figures = {figure};
+  else
+    throw std::invalid_argument("--figure '" + figure + "': use 2, 3, 4, 5, claims or all");
+  auto wants = [&](const char* f) {
+    return std::find(plan.figures.begin(), plan.figures.end(), f) != plan.figures.end();
+  };
+  std::vector<PaperCase> packings, cases;
+  std::vector<std::size_t> packing_of_seed;
+  if (wants("4") || wants("5"))
+    for (int k = 0; k < seeds; ++k) {
+      packing_of_seed.push_back(packings.size());
+      packings.push_back(packing_case(scale, scale.d_mu, first_seed + k));
+    }
+  for (int k = 0; k < seeds; ++k) {
+    const std::uint64_t seed = first_seed + k;
+    if (wants("2"))
+      for (double d : scale.diameters)
+        cases.push_back(batch_case(scale, "2", scale.mu_w_beads, d, seed));
+    if (wants("3"))
+      for (double mu : scale.mu_w) cases.push_back(batch_case(scale, "3", mu, scale.d_mu, seed));
+    if (wants("4"))
+      cases.push_back(motion_case(scale, "4", scale.packing_mu_w, scale.d_mu, seed,
+                                  scale.velocity_fig4, packing_of_seed[k]));
+    if (wants("5"))
+      for (double mu : scale.mu_w)
+        cases.push_back(
+            motion_case(scale, "5", mu, scale.d_mu, seed, scale.velocity, packing_of_seed[k]));
+  }
+  plan.cases = std::move(packings);
+  plan.cases.insert(plan.cases.end(), cases.begin(), cases.end());
+  for (const PaperCase& c : plan.cases) plan.total_cpu_seconds += c.estimated_cpu_seconds;
+  return plan;
+}
+
+namespace {
+
+std::string hours(double seconds) {
+  if (seconds < 120) return fixed(seconds, 0) + " s";
+  if (seconds < 7200) return fixed(seconds / 60, 1) + " min";
+  return fixed(seconds / 3600, 2) + " h";
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+std::string stage_text(const PaperCase& c) {
+  std::string out;
+  for (const StageEstimate& st : c.stages)
+    out += (out.empty() ? "" : ", ") + st.name + " " + fixed(st.tau, st.tau < 10 ? 1 : 0) + " tau";
+  return out;
+}
+
+}  // namespace
+
+std::string format_plan(const PaperPlan& plan, const std::string& format) {
+  std::ostringstream out;
+  const double wall = plan.total_cpu_seconds / plan.cores;
+  if (format == "json") {
+    out << "{\n  \"scale\": " << json_string(plan.scale.name) << ",\n  \"seeds\": " << plan.seeds
+        << ",\n  \"particle_steps_per_core_second\": " << text(kParticleStepsPerCoreSecond)
+        << ",\n  \"cases\": [";
+    for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+      const PaperCase& c = plan.cases[i];
+      out << (i ? "," : "") << "\n    {\"figure\": " << json_string(c.figure)
+          << ", \"mu_w\": " << text(c.mu_w) << ", \"d\": " << text(c.diameter)
+          << ", \"seed\": " << c.seed << ", \"particles\": " << c.particles << ", \"stages\": [";
+      for (std::size_t k = 0; k < c.stages.size(); ++k)
+        out << (k ? ", " : "") << "{\"name\": " << json_string(c.stages[k].name)
+            << ", \"tau\": " << text(c.stages[k].tau)
+            << ", \"particle_steps\": " << text(c.stages[k].particle_steps) << "}";
+      out << "], \"estimated_cpu_seconds\": " << text(c.estimated_cpu_seconds) << "}";
+    }
+    out << "\n  ],\n  \"total_cpu_seconds\": " << text(plan.total_cpu_seconds)
+        << ",\n  \"cores\": " << plan.cores << ",\n  \"estimated_wall_seconds\": " << text(wall)
+        << "\n}\n";
+    return out.str();
+  }
+  if (format != "markdown")
+    throw std::invalid_argument("--format '" + format + "': use markdown or json");
+  out << "# compare paper --scale " << plan.scale.name << ": " << plan.cases.size()
+      << " DEM cases, " << plan.seeds << " seed(s)\n\n"
+      << "Scale: " << plan.scale.rationale << ".\n\n"
+      << "CPU time estimated from " << text(kParticleStepsPerCoreSecond)
+      << " particle-steps/s per core (bench/README.md) at dt = " << text(kDtTau)
+      << " tau of each bead; a settle that reaches its threshold early costs less.\n\n"
+      << "| figure | mu_w | d | seed | beads | stages | estimated CPU |\n"
+      << "|---|---|---|---|---|---|---|\n";
+  for (const PaperCase& c : plan.cases)
+    out << "| " << c.figure << " | " << text(c.mu_w) << " | " << text(c.diameter) << " | " << c.seed
+        << " | " << c.particles << " | " << stage_text(c) << " | " << hours(c.estimated_cpu_seconds)
+        << " |\n";
+  out << "\nTotal: " << hours(plan.total_cpu_seconds) << " of CPU, about " << hours(wall)
+      << " of wall time on " << plan.cores << " cores (one dem per core).\n";
+  return out.str();
+}
+
+}  // namespace siloscope::compare
