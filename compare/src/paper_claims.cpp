@@ -13,6 +13,7 @@ namespace {
 
 std::string pm(const SeedMean& m, int digits = 3) {
   char buffer[96];
+  if (m.n == 0) return "none";
   if (m.n < 2)
     std::snprintf(buffer, sizeof buffer, "%.*f (1 seed)", digits, m.mean);
   else
@@ -211,6 +212,7 @@ ClaimResult judge_zone_removed(const std::vector<ProfilePoint>& before,
                 seen_before, n, seen_after, after.size());
   r.why = counts;
   if (before.empty() || after.empty()) {
+    r.numbers = "-";
     r.why = "the Fig. 5 points did not run";
   } else if ((absent_before == n) || (seen_after > 0 && seen_after >= seen_before)) {
     r.verdict = "contradicted";
@@ -229,16 +231,19 @@ ClaimResult judge_coulomb_shares(const SeedMean& wall_gain, const SeedMean& pair
               "; pair contacts: " + pm(pair_before, 4) + " before, change " + pm(pair_gain, 4) +
               " (end of motion minus end of settle, per seed)";
   const int w = sign_of(wall_gain), p = sign_of(pair_gain);
-  if (w < 0 || p < 0) {
+  if (wall_gain.n == 0 || pair_gain.n == 0) {
+    r.numbers = "-";
+    r.why = "no Fig. 5 case ran";
+  } else if (w < 0 || p < 0) {
     r.verdict = "contradicted";
-    r.why =
-        std::string(w < 0 ? "the wall share" : "the pair share") + " falls (95% interval below 0)";
+    r.why = w < 0 ? "the wall share falls (95% interval below 0)"
+                  : "the pair share falls (95% interval below 0)";
   } else if (w > 0 && p > 0) {
     r.verdict = "holds";
     r.why = "both rises' 95% intervals are above 0";
   } else {
-    r.why = std::string(w == 0 ? "the wall share's" : "the pair share's") +
-            " change is within its error bars";
+    r.why = w == 0 ? "the wall share's change is within its error bars"
+                   : "the pair share's change is within its error bars";
   }
   return r;
 }

@@ -107,8 +107,7 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
   std::ostringstream table, data;
   std::size_t done = 0;
   table << "# Fig. " << figure
-        << ": apparent mass against filling mass, batch filling, walls at rest\n\n"
-        << ran_line(run, figure, 0).substr(0, 0);
+        << ": apparent mass against filling mass, batch filling, walls at rest\n\n";
   std::ostringstream rows;
   rows << "| mu_w | d | R/d | beads | seeds | M_fill | M_app | M_app/M_fill | first batch "
           "M_app/M_fill "
