@@ -232,7 +232,7 @@ ClaimResult judge_coulomb_shares(const SeedMean& wall_gain, const SeedMean& pair
               " (end of motion minus end of settle, per seed)";
   const int w = sign_of(wall_gain), p = sign_of(pair_gain);
   if (wall_gain.n == 0 || pair_gain.n == 0) {
-    r.numbers = "-";
+    r.numbers.clear();
     r.why = "no Fig. 5 case ran";
   } else if (w < 0 || p < 0) {
     r.verdict = "contradicted";
