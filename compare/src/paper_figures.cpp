@@ -312,10 +312,14 @@ std::string time_series_figure(const PaperRun& run, const fs::path& dir,
   for (std::size_t i : p.cases) all.push_back(read_run(run.cases[i].run_path().string()));
   series << "# t (tau from the end of settle)  M_app/M_fill (seed 1), mean, se, wall share, pair "
             "share\n";
+  const std::size_t s0 = r.last_sample_of("settle");
   for (std::size_t s : picks) {
+    // Seeds settle for different times: their samples are aligned on the end of the settle.
     std::vector<double> ratios;
-    for (const dem::RunData& q : all)
-      if (s < q.apparent_mass.size()) ratios.push_back(q.apparent_mass[s] / q.filling_mass[s]);
+    for (const dem::RunData& q : all) {
+      const std::size_t sq = q.last_sample_of("settle") + (s - s0);
+      if (sq < q.apparent_mass.size()) ratios.push_back(q.apparent_mass[sq] / q.filling_mass[sq]);
+    }
     const SeedMean m = seed_mean(ratios);
     const double t = r.sample_time[s] - settle_end;
     series << g(t) << " " << g(r.apparent_mass[s] / r.filling_mass[s]) << " " << g(m.mean) << " "
@@ -328,15 +332,35 @@ std::string time_series_figure(const PaperRun& run, const fs::path& dir,
   }
   write_text(dir / "series.dat", series.str());
   write_text(dir / "table.md", table.str());
+  // Drawn: before, five moments of the motion, the middle and the end of the relaxation.
+  std::vector<std::size_t> drawn;
+  {
+    std::vector<std::size_t> moving, relaxing;
+    for (std::size_t j = 0; j < picks.size(); ++j)
+      (r.sample_stage[picks[j]] == 2   ? moving
+       : r.sample_stage[picks[j]] == 3 ? relaxing
+                                       : drawn)
+          .push_back(j);
+    for (int q = 1; q <= 5 && !moving.empty(); ++q) {
+      const std::size_t j =
+          moving[std::min(moving.size() - 1, q * moving.size() / 5 - (q ? 1 : 0))];
+      if (drawn.empty() || drawn.back() != j) drawn.push_back(j);
+    }
+    if (!relaxing.empty()) {
+      drawn.push_back(relaxing[relaxing.size() / 2]);
+      if (relaxing.size() > 1) drawn.push_back(relaxing.back());
+    }
+  }
   std::string plot = "plot ";
-  for (std::size_t j = 0; j < picks.size(); ++j) {
+  for (std::size_t n = 0; n < drawn.size(); ++n) {
+    const std::size_t j = drawn[n];
     const double t = r.sample_time[picks[j]] - settle_end;
     const std::string what = t <= 0                          ? " (before)"
                              : r.sample_stage[picks[j]] == 2 ? " (moving)"
                                                              : " (after)";
-    plot += std::string(j ? ", \\\n  " : "") + "'profiles.dat' u " + std::to_string(j + 2) +
+    plot += std::string(n ? ", \\\n  " : "") + "'profiles.dat' u " + std::to_string(j + 2) +
             ":1 w l lw 1.5 lc palette frac " +
-            g(picks.size() > 1 ? double(j) / (picks.size() - 1) : 0) + " t 't = " + g(t) + what +
+            g(drawn.size() > 1 ? double(n) / (drawn.size() - 1) : 0) + " t 't = " + g(t) + what +
             "'";
   }
   const double motion_time = run.plan.scale.travel / run.plan.scale.velocity_fig4;
