@@ -76,9 +76,11 @@ void finish(PaperCase& c) {
 
 double steps(double tau) { return std::ceil(tau / kDtTau); }
 
-// Batch filling (pour.settle_batches): each batch falls from the top of the insertion region and
-// then settles for at most settle.max_time (dem allows 2 falls + settle.max_time: the estimate
-// takes one fall, the time to reach the floor from rest at z_top, as the landing time).
+// Batch filling (pour.settle_batches): dem gives each batch two falls from the top of the
+// insertion region plus settle.max_time, and moves on earlier only once the batch is clear of
+// the region and the kinetic energy is below the threshold. Measured on the reduced scale, the
+// batches used their whole budget (the threshold is not reached within settle.max_time of a
+// landing), so the estimate is that budget.
 PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w, double d,
                      std::uint64_t seed) {
   const Geometry g = geometry_of(s, d);
@@ -92,7 +94,7 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
   batch = std::max(1L, std::min(batch, static_cast<long>(0.95 * g.capacity)));
   const long n_batches = (g.count + batch - 1) / batch;
   const double fall = std::sqrt(2.0 * g.z_top);
-  const double per_batch = fall + s.batch_settle;
+  const double per_batch = 2.0 * fall + s.batch_settle;
   double pour_steps = 0.0;
   for (long k = 1; k <= n_batches; ++k)
     pour_steps += steps(per_batch) * static_cast<double>(std::min(g.count, k * batch));
@@ -177,7 +179,9 @@ PaperScale paper_scale(const std::string& name) {
         "the paper's set-up: R = 10 (the smallest bead's diameter, as in Landry et al., whose "
         "methods the paper follows), filled to 6 silo diameters (44280 beads at d = 1), beads "
         "poured at volume fraction 0.13 from z = 280, contact preset paper, dt = 1e-4 tau, the "
-        "wall dragged up at 0.001 d/tau by 0.1 d, then stopped";
+        "wall dragged up at 0.001 d/tau by 0.05 d, then stopped for 10 tau; batch filling in 4 "
+        "batches of "
+        "at most 2 falls + 5 tau each (the falls from z = 280 are most of the cost)";
     return s;
   }
   if (name == "reduced") {

@@ -27,15 +27,15 @@ struct PaperScale {
   std::vector<double> mu_w{0.2, 0.4, 0.6, 0.8, 1.0};  // Figs. 3 and 5
   double d_mu = 2.0;                                  // bead size of Figs. 3-5
   double packing_mu_w = 0.5;    // wall friction of the shared pour of Figs. 4 and 5
-  int batches = 6;              // batch filling (Figs. 2, 3): batches per column
-  double batch_settle = 10.0;   // settle.max_time of a batch-filled column, tau (each batch)
+  int batches = 4;              // batch filling (Figs. 2, 3): batches per column
+  double batch_settle = 5.0;    // settle.max_time of a batch-filled column, tau (each batch)
   double ke_threshold = 1e-6;   // settle.ke_threshold, m g d per bead
   double settle_time = 50.0;    // settle.max_time of a shared packing, tau
   double restart_settle = 5.0;  // settle.max_time of a case started from a packing, tau
-  double travel = 0.1;          // wall travel, d
+  double travel = 0.05;         // wall travel, d
   double velocity = 0.001;      // wall speed, d/tau (Fig. 5)
   double velocity_fig4 = 0.01;  // wall speed of Fig. 4's time series, d/tau
-  double relax_time = 20.0;     // after the wall stops, tau
+  double relax_time = 10.0;     // after the wall stops, tau
   int fig4_profiles = 10;       // samples of Fig. 4's time series during the motion
   std::string rationale;        // what the scale is and why, for the plan's header
 };
