@@ -121,7 +121,8 @@ ClaimResult judge_saturation(const std::vector<BatchCurve>& curves) {
   for (const BatchCurve& c : curves) {
     const SeedMean gap = difference(c.first_ratio, c.last_slope);
     r.numbers += (r.numbers.empty() ? "" : "; ") + c.label + ": first batch M_app/M_fill " +
-                 pm(c.first_ratio) + ", last batch dM_app/dM_fill " + pm(c.last_slope);
+                 pm(c.first_ratio) + ", dM_app/dM_fill over the last quarter of the fill " +
+                 pm(c.last_slope);
     const bool two = c.first_ratio.n >= 2 && c.last_slope.n >= 2;
     if (two && (c.last_slope.low() > 0.8 || c.first_ratio.high() < 0.3)) {
       ++contradicted;
@@ -136,8 +137,8 @@ ClaimResult judge_saturation(const std::vector<BatchCurve>& curves) {
   r.verdict = combine(holds, contradicted, static_cast<int>(curves.size()));
   r.why = curves.empty() ? "no curve ran"
           : r.verdict == "holds"
-              ? "every curve starts above 0.5 of the hydrostatic load and its last batch adds "
-                "below 0.5 of its weight (95% intervals)"
+              ? "every curve starts above 0.5 of the hydrostatic load and its last quarter of "
+                "fill adds below 0.5 of its weight (95% intervals)"
               : why;
   return r;
 }

@@ -111,7 +111,7 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
   std::ostringstream rows;
   rows << "| mu_w | d | R/d | beads | seeds | M_fill | M_app | M_app/M_fill | first batch "
           "M_app/M_fill "
-          "| last batch dM_app/dM_fill | Janssen l/R (M_app fit) "
+          "| late dM_app/dM_fill (last quarter) | Janssen l/R (M_app fit) "
           "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string plot;
   int block = 0;
@@ -136,10 +136,11 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
       const std::vector<double>& A = app.back();
       const std::size_t n = F.size();
       first.push_back(A[0] / F[0]);
-      // Last batch: the last sample with more fill than the one before.
+      // Late slope: over the last quarter of the fill (from the last batch at or below 3/4 of
+      // it), so that a small last batch does not make it noise.
       std::size_t k = n - 1;
-      while (k > 0 && F[k] <= F[k - 1]) --k;
-      last.push_back(k > 0 ? (A[k] - A[k - 1]) / (F[k] - F[k - 1]) : NAN);
+      while (k > 0 && F[k] > 0.75 * F[n - 1]) --k;
+      last.push_back(F[n - 1] > F[k] ? (A[n - 1] - A[k]) / (F[n - 1] - F[k]) : NAN);
       final_ratio.push_back(A[n - 1] / F[n - 1]);
     }
     if (fill.empty()) continue;

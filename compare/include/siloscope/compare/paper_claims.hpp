@@ -33,8 +33,8 @@ struct ClaimResult {
 };
 
 // Claim 1 (Fig. 2): M_app grows like the hydrostatic weight for small fills, then saturates.
-// Per curve: r1 = M_app/M_fill after the first batch, s = dM_app/dM_fill over the last batch.
-// A curve holds when r1's interval is above 0.5, s's below 0.5 and r1 - s's above 0; it
+// Per curve: r1 = M_app/M_fill after the first batch, s = dM_app/dM_fill over the last quarter of
+// the fill. A curve holds when r1's interval is above 0.5, s's below 0.5 and r1 - s's above 0; it
 // contradicts when s's interval is above 0.8 (no saturation) or r1's below 0.3 (no hydrostatic
 // start). The claim holds when every curve holds, is contradicted when one contradicts.
 struct BatchCurve {
