@@ -245,7 +245,14 @@ std::vector<PointResult> profile_rows(const PaperRun& run, const std::vector<Poi
     }
     EnsembleOptions eo;
     eo.stage = stage;
-    row.analysis = analyze(make_ensemble(runs, paths, eo), AnalysisOptions{});
+    try {
+      row.analysis = analyze(make_ensemble(runs, paths, eo), AnalysisOptions{});
+    } catch (const std::invalid_argument& e) {
+      // A point the fits cannot use is left out of the figure and named, not the whole set.
+      std::fprintf(stderr, "compare: Fig. 5 mu_w = %s, stage %s left out: %s\n", g(p.mu_w).c_str(),
+                   stage.c_str(), e.what());
+      continue;
+    }
     rows.push_back(std::move(row));
   }
   return rows;
