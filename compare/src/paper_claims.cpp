@@ -3,6 +3,7 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -175,7 +176,12 @@ ClaimResult judge_janssen_by_friction(const std::vector<ProfilePoint>& after) {
       why += (why.empty() ? "" : "; ") + std::string("mu_w ") + g(p.mu_w) + " " + p.verdict;
     }
   }
-  r.verdict = combine(holds, contradicted, static_cast<int>(after.size()));
+  auto high = [](const ProfilePoint& p) { return p.mu_w >= 0.6 - 1e-9; };
+  const bool both = std::any_of(after.begin(), after.end(), high) &&
+                    !std::all_of(after.begin(), after.end(), high);
+  r.verdict = combine(both ? holds : -1, contradicted, static_cast<int>(after.size()));
+  if (!both && contradicted == 0)
+    why += std::string(why.empty() ? "" : "; ") + "only one side of mu_w = 0.6 has run";
   r.why = after.empty()          ? "no Fig. 5 point ran"
           : r.verdict == "holds" ? "every point's verdict is the one the paper reports"
                                  : why;
@@ -242,6 +248,8 @@ ClaimResult judge_coulomb_shares(const SeedMean& wall_gain, const SeedMean& pair
   } else if (w > 0 && p > 0) {
     r.verdict = "holds";
     r.why = "both rises' 95% intervals are above 0";
+  } else if (wall_gain.n < 2 || pair_gain.n < 2) {
+    r.why = "one seed: no interval";
   } else {
     r.why = w == 0 ? "the wall share's change is within its error bars"
                    : "the pair share's change is within its error bars";

@@ -88,6 +88,9 @@ TEST(PaperClaims, JanssenByFrictionEachVerdict) {
   auto high_fails = as_paper;
   high_fails[4].verdict = "breaks down";
   EXPECT_EQ(sc::judge_janssen_by_friction(high_fails).verdict, "contradicted");
+  // The low-friction points alone, as the paper says, decide nothing about the high ones.
+  const std::vector<sc::ProfilePoint> low_only{as_paper[0], as_paper[1]};
+  EXPECT_EQ(sc::judge_janssen_by_friction(low_only).verdict, "undecided");
   auto open = as_paper;
   open[3].verdict = "undecided";
   EXPECT_EQ(sc::judge_janssen_by_friction(open).verdict, "undecided");
