@@ -23,6 +23,10 @@ add_library(siloscope_compare
   src/html_report.cpp
   src/job_runner.cpp
   src/local_executor.cpp
+  src/paper_claims.cpp
+  src/paper_figures.cpp
+  src/paper_plan.cpp
+  src/paper_run.cpp
   src/pipeline.cpp
   src/plots.cpp
   src/profile_file.cpp
@@ -39,5 +43,5 @@ target_link_libraries(siloscope_compare PUBLIC Siloscope::compare_core Siloscope
                       Siloscope::dem_scenario
                       PRIVATE GSL::gsl toml11::toml11 xxHash::xxhash)
 
-add_executable(compare app/main.cpp)
+add_executable(compare app/main.cpp app/paper_command.cpp)
 target_link_libraries(compare PRIVATE Siloscope::compare CLI11::CLI11)

@@ -10,6 +10,8 @@ add_executable(compare_tests
   fault_test.cpp
   fit_test.cpp
   html_report_test.cpp
+  paper_claims_test.cpp
+  paper_plan_test.cpp
   profile_file_test.cpp
   range_test.cpp
   statistics_test.cpp
