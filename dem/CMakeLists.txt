@@ -1,3 +1,14 @@
+# The run-file reader and the HDF5 layer under it: what the comparison layer links to read runs,
+# without the engine (its headers include neither simulation.hpp nor protocol.hpp).
+add_library(siloscope_run_file
+  src/hdf5_file.cpp
+  src/run_file_paths.cpp
+  src/run_file_reader.cpp)
+add_library(Siloscope::run_file ALIAS siloscope_run_file)
+target_include_directories(siloscope_run_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(siloscope_run_file SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(siloscope_run_file PUBLIC ${HDF5_C_LIBRARIES})
+
 add_library(siloscope_dem
   src/neighbor_list.cpp
   src/simulation.cpp
@@ -5,8 +16,10 @@ add_library(siloscope_dem
   src/pour.cpp
   src/measure.cpp
   src/protocol.cpp
-  src/hdf5_file.cpp
-  src/run_file.cpp
+  src/run_file_writer.cpp
+  src/trajectory.cpp
+  src/checkpoint.cpp
+  src/sidecars.cpp
   src/frame_spool.cpp
   src/progress.cpp
   src/analysis.cpp
@@ -43,7 +56,7 @@ foreach(isa IN LISTS siloscope_kernel_isas)
 endforeach()
 target_include_directories(siloscope_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(siloscope_dem SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(siloscope_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
+target_link_libraries(siloscope_dem PUBLIC Siloscope::run_file Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
                       PRIVATE toml11::toml11)
 
 add_executable(dem app/main.cpp)

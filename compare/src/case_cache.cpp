@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "siloscope/dem/hdf5_file.hpp"
-#include "siloscope/dem/run_file.hpp"
+#include "siloscope/dem/run_file_paths.hpp"
 
 namespace siloscope::compare {
 namespace fs = std::filesystem;

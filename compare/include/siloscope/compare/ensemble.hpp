@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "siloscope/compare/profile_data.hpp"
-#include "siloscope/dem/run_file.hpp"
+#include "siloscope/dem/run_file_reader.hpp"
 
 namespace siloscope::compare {
 

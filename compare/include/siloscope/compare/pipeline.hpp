@@ -42,7 +42,7 @@ std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
                                        EnsembleOptions ensemble, bool before_motion,
                                        const AnalysisOptions& analysis, std::string* stage_used);
 
-// run_file.hpp's reader with the file named in every error.
+// run_file_reader.hpp's reader with the file named in every error.
 dem::RunData read_run(const std::string& path);
 
 struct OutputFiles {

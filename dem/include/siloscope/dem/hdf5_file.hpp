@@ -62,7 +62,7 @@ class File {
   void write(const std::string& dataset, std::span<const std::int64_t> values,
              const std::vector<hsize_t>& shape, bool compress = false);
   void write_string(const std::string& dataset, const std::string& text);
-  // A dataset written in pieces (see SlabWriter in run_file.cpp): create() makes it, chunked and
+  // A dataset written in pieces (see SlabWriter below): create() makes it, chunked and
   // compressed like write(..., true); write_slab() fills the block at `start` of size `count`.
   void create(const std::string& dataset, const std::vector<hsize_t>& shape, bool integers);
   void write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
