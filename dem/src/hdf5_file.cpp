@@ -129,7 +129,7 @@ Handle uncached_access(const std::string& name) {
 }
 
 Handle create_dataset(File& f, const std::string& name, const std::vector<hsize_t>& shape,
-                      hid_t type, bool compress) {
+                      hid_t type, bool compress, const std::int64_t* fill = nullptr) {
   ensure_parent(f, name);
   Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
                "dataspace for " + name);
@@ -140,6 +140,7 @@ Handle create_dataset(File& f, const std::string& name, const std::vector<hsize_
     check(H5Pset_shuffle(plist.get()), "shuffle filter for " + name);
     check(H5Pset_deflate(plist.get(), 4), "deflate filter for " + name);
   }
+  if (fill) check(H5Pset_fill_value(plist.get(), H5T_NATIVE_INT64, fill), "fill value of " + name);
   const Handle access = uncached_access(name);
   return Handle(H5Dcreate2(f.id(), name.c_str(), type, space.get(), H5P_DEFAULT, plist.get(), access.get()),
                 H5Dclose, "creating dataset " + name + " in " + f.path());
@@ -238,6 +239,22 @@ std::vector<hsize_t> File::chunk_shape(const std::vector<hsize_t>& shape) {
 void File::create(const std::string& dataset, const std::vector<hsize_t>& shape, bool integers) {
   create_dataset(*this, dataset, shape, integers ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE, true);
 }
+void File::create_ints(const std::string& dataset, const std::vector<hsize_t>& shape, std::int64_t fill) {
+  create_dataset(*this, dataset, shape, H5T_NATIVE_INT64, true, &fill);
+}
+
+std::optional<std::int64_t> File::int_fill_value(const std::string& dataset) const {
+  if (!exists(dataset)) throw Error("HDF5: " + path_ + " has no dataset " + dataset);
+  Handle set(H5Dopen2(id(), dataset.c_str(), H5P_DEFAULT), H5Dclose, "opening " + dataset);
+  Handle plist(H5Dget_create_plist(set.get()), H5Pclose, "creation properties of " + dataset);
+  H5D_fill_value_t status{};
+  check(H5Pfill_value_defined(plist.get(), &status), "fill value of " + dataset);
+  if (status != H5D_FILL_VALUE_USER_DEFINED) return std::nullopt;
+  std::int64_t fill = 0;
+  check(H5Pget_fill_value(plist.get(), H5T_NATIVE_INT64, &fill), "fill value of " + dataset);
+  return fill;
+}
+
 void File::write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
                       const std::vector<hsize_t>& count, std::span<const double> values) {
   write_block(*this, dataset, start, count, values, H5T_NATIVE_DOUBLE);
@@ -275,6 +292,10 @@ void File::attribute(const std::string& object, const std::string& name, const s
 void File::attribute(const std::string& object, const std::string& name, double value) {
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
   write_attribute(*this, object, name, H5T_NATIVE_DOUBLE, space, &value);
+}
+void File::integer_attribute(const std::string& object, const std::string& name, std::int64_t value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
+  write_attribute(*this, object, name, H5T_NATIVE_INT64, space, &value);
 }
 void File::attribute(const std::string& object, const std::string& name,
                      const std::vector<std::int64_t>& value) {

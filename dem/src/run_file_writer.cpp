@@ -136,6 +136,7 @@ void write_run_file_body(const std::string& temporary, const Protocol& protocol)
     f.attribute("/h5md/creator", "name", std::string("siloscope dem"));
     f.attribute("/h5md/creator", "version", std::string(kVersion));
     f.attribute("/h5md/creator", "results_revision", std::vector<std::int64_t>{kResultsRevision});
+    f.integer_attribute("/h5md/creator", "run_file_format", kRunFileFormat);
 
     const Scenario& sc = protocol.scenario();
     f.make_group("/parameters");

@@ -21,6 +21,57 @@ void write_text(const std::string& temporary, const std::string& path,
   if (!out) throw ScenarioError("writing " + path + " failed (disk full?)");
 }
 
+// One grid per frame holding that frame's beads only: rows 0 .. beads-1 of the [frames, N, ...]
+// datasets (the beads not yet poured come after, see trajectory.cpp), so ParaView shows each
+// frame's true number of points. The rows are named by XDMF 3's HDF5 selection
+// "file:dataset|start:stride:count:dataspace" (ParaView's Xdmf3 reader shows no points for an
+// XDMF 2 HyperSlab item); the ids, which are the row numbers, serve as the vertex cells.
+void write_xdmf(std::ostream& out, const std::vector<FrameView>& frames, const std::string& h5_name) {
+  const std::size_t count = frames.size(), n = frames.back().beads;
+  auto list = [](const std::vector<std::size_t>& v) {
+    std::ostringstream o;
+    for (std::size_t a = 0; a < v.size(); ++a) o << (a ? " " : "") << v[a];
+    return o.str();
+  };
+  // Rows 0 .. beads-1 of frame f of a [frames, N, width] dataset (width 0: [frames, N]), or of
+  // an [N] dataset (not per frame).
+  auto rows = [&](std::size_t f, std::size_t beads, const std::string& dataset, std::size_t width,
+                  bool per_frame, const char* type) {
+    std::vector<std::size_t> start, take, space, result;
+    if (per_frame) start.push_back(f), take.push_back(1), space.push_back(count);
+    start.push_back(0), take.push_back(beads), space.push_back(n), result.push_back(beads);
+    if (width) start.push_back(0), take.push_back(width), space.push_back(width), result.push_back(width);
+    const std::vector<std::size_t> stride(start.size(), 1);
+    std::ostringstream o;
+    o << "     <DataItem Dimensions=\"" << list(result) << "\" " << type << " Precision=\"8\" Format=\"HDF\">"
+      << h5_name << ":/particles/grains/" << dataset << "|" << list(start) << ":" << list(stride) << ":"
+      << list(take) << ":" << list(space) << "</DataItem>\n";
+    return o.str();
+  };
+  const char* real = "NumberType=\"Float\"";
+  const char* integer = "NumberType=\"Int\"";
+  out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      << "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  out.precision(12);  // frame times apart in the file stay apart in ParaView
+  for (std::size_t f = 0; f < count; ++f) {
+    const std::size_t beads = frames[f].beads;
+    if (beads == 0) continue;  // a frame before the first bead: no points to show
+    out << "   <Grid Name=\"frame" << f << "\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << frames[f].time << "\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << beads << "\" NodesPerElement=\"1\">\n"
+        << rows(f, beads, "id/value", 0, true, integer) << "    </Topology>\n"
+        << "    <Geometry GeometryType=\"XYZ\">\n" << rows(f, beads, "position/value", 3, true, real)
+        << "    </Geometry>\n"
+        << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
+        << rows(f, beads, "velocity/value", 3, true, real) << "    </Attribute>\n"
+        << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << rows(f, beads, "radius", 0, false, real) << "    </Attribute>\n"
+        << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << rows(f, beads, "id/value", 0, true, integer) << "    </Attribute>\n   </Grid>\n";
+  }
+  out << "  </Grid>\n </Domain>\n</Xdmf>\n";
+}
+
 }  // namespace
 
 namespace detail {
@@ -29,33 +80,9 @@ namespace detail {
 void write_sidecars_to(Temporaries& files, const std::string& run_path, const Protocol& protocol) {
   const std::vector<FrameView> frames = protocol.frames();
   if (frames.empty()) return;
-  const std::size_t n = frames.back().beads;
   const std::string h5_name = fs::path(run_path).filename().string();
   const std::string xdmf = sidecar_path(run_path, ".xdmf");
-  write_text(files.add(xdmf), xdmf, [&](std::ostream& out) {
-    out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-        << "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    auto slab = [&](std::size_t f, const std::string& dataset) {
-      std::ostringstream o;
-      o << "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n << " 3\" Type=\"HyperSlab\">\n"
-        << "      <DataItem Dimensions=\"3 3\" Format=\"XML\">" << f << " 0 0 1 1 1 1 " << n << " 3</DataItem>\n"
-        << "      <DataItem Dimensions=\"" << frames.size() << " " << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
-        << h5_name << ":/particles/grains/" << dataset << "/value</DataItem>\n     </DataItem>\n";
-      return o.str();
-    };
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      out << "   <Grid Name=\"frame" << f << "\" GridType=\"Uniform\">\n"
-          << "    <Time Value=\"" << frames[f].time << "\"/>\n"
-          << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-          << "    <Geometry GeometryType=\"XYZ\">\n" << slab(f, "position") << "    </Geometry>\n"
-          << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
-          << slab(f, "velocity") << "    </Attribute>\n"
-          << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << "     <DataItem Dimensions=\"" << n << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
-          << h5_name << ":/particles/grains/radius</DataItem>\n    </Attribute>\n   </Grid>\n";
-    }
-    out << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  });
+  write_text(files.add(xdmf), xdmf, [&](std::ostream& out) { write_xdmf(out, frames, h5_name); });
   const double radius = protocol.scenario().silo_radius;
   const std::string dump = sidecar_path(run_path, ".dump");
   write_text(files.add(dump), dump, [&](std::ostream& out) {

@@ -1,13 +1,42 @@
 // /particles/grains: the trajectory frames of a run file, written and read back (see
 // run_file.hpp and the README's table).
+//
+// Laid out after H5MD 1.1 for a varying number of particles: every frame has N rows (N the
+// beads of the last frame), row k holding bead k; `id` is a time-dependent element whose fill
+// value (kAbsentId) marks the rows of beads not poured yet, whose position, velocity and spin
+// rows are left unwritten (they read as 0). Beads get their ids in insertion order and none
+// leaves, so the beads of a frame are rows 0 .. n-1: the XDMF sidecar reads that block.
 #include <array>
 #include <cmath>
 #include <limits>
 
 #include "run_file_parts.hpp"
 #include "siloscope/dem/hdf5_file.hpp"
+#include "siloscope/dem/run_file_reader.hpp"
 
 namespace siloscope::dem::detail {
+
+namespace {
+
+const std::string kGrains = "/particles/grains";
+
+struct Field {
+  const char* name;
+  const char* unit;
+  std::vector<Vec3> Particles::*values;
+};
+constexpr std::array<Field, 3> kFields = {{{"position", "d", &Particles::position},
+                                           {"velocity", "d/tau", &Particles::velocity},
+                                           {"angular_velocity", "1/tau", &Particles::angular_velocity}}};
+
+void write_step_and_time(h5::File& f, const std::string& element, const std::vector<std::int64_t>& steps,
+                         const std::vector<double>& times) {
+  f.write(element + "/step", steps, {steps.size()});
+  f.write(element + "/time", times, {times.size()});
+  f.attribute(element + "/time", "unit", std::string("tau"));
+}
+
+}  // namespace
 
 void write_frames(h5::File& f, const Protocol& protocol) {
   const std::vector<FrameView> frames = protocol.frames();
@@ -17,59 +46,64 @@ void write_frames(h5::File& f, const Protocol& protocol) {
   std::vector<std::int64_t> steps;
   std::vector<double> times;
   for (const FrameView& fr : frames) steps.push_back(fr.step), times.push_back(fr.time);
-  const std::string g = "/particles/grains/";
-  const std::array<const char*, 3> fields = {"position", "velocity", "angular_velocity"};
-  for (const char* name : fields) {
-    f.write(g + name + "/step", steps, {count});
-    f.write(g + name + "/time", times, {count});
-    f.create(g + name + "/value", {count, n, 3}, false);
+  const std::string g = kGrains + "/";
+  for (const Field& field : kFields) {
+    write_step_and_time(f, g + field.name, steps, times);
+    f.create(g + field.name + "/value", {count, n, 3}, false);
+    f.attribute(g + field.name + "/value", "unit", std::string(field.unit));
   }
-  // Frames are written in id order so a bead keeps its row whatever the internal sorting; one
-  // frame at a time (a spooled frame is loaded into `scratch`, then its rows written).
+  write_step_and_time(f, g + "id", steps, times);
+  f.create_ints(g + "id/value", {count, n}, kAbsentId);
+  // Rows in id order, so a bead keeps its row whatever the internal sorting; one frame at a
+  // time (a spooled frame is loaded into `scratch`, then its rows written).
   constexpr std::uint32_t kNotPoured = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> index_of_id;
-  auto order_by_id = [&](const Particles& p) {
-    index_of_id.assign(n, kNotPoured);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (static_cast<hsize_t>(p.id[i]) < n) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
-  };
   Particles scratch;
   for (hsize_t k = 0; k < count; ++k) {
     const Particles& p = protocol.frame_particles(frames[k], scratch);
-    order_by_id(p);
-    const std::array<const std::vector<Vec3>*, 3> values = {&p.position, &p.velocity, &p.angular_velocity};
-    for (std::size_t c = 0; c < fields.size(); ++c) {
-      h5::SlabWriter<double> rows(f, g + fields[c] + "/value", n, 3, k);
-      for (hsize_t id = 0; id < n; ++id) {
-        const Vec3 x = index_of_id[id] == kNotPoured ? Vec3::Constant(NAN) : (*values[c])[index_of_id[id]];
+    const hsize_t present = p.size();
+    index_of_id.assign(n, kNotPoured);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (static_cast<hsize_t>(p.id[i]) < present) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
+    for (hsize_t id = 0; id < present; ++id)
+      if (index_of_id[id] == kNotPoured)
+        throw h5::Error("frame " + std::to_string(k) + " does not hold beads 0 to " + std::to_string(present - 1) +
+                        " (bead " + std::to_string(id) + " is missing): the trajectory layout needs them");
+    for (const Field& field : kFields) {
+      h5::SlabWriter<double> rows(f, g + field.name + "/value", present, 3, k);
+      const std::vector<Vec3>& values = p.*field.values;
+      for (hsize_t id = 0; id < present; ++id) {
+        const Vec3& x = values[index_of_id[id]];
         rows.push({x.x(), x.y(), x.z()});
       }
       rows.finish();
     }
+    std::vector<std::int64_t> ids(present);
+    for (hsize_t id = 0; id < present; ++id) ids[id] = static_cast<std::int64_t>(id);
+    f.write_slab(g + "id/value", {k, 0}, {1, present}, ids);
     if (k + 1 < count) continue;
-    // Radius, mass and id per bead from the last frame (index_of_id is its order).
+    // Radius and mass per bead (row = id) from the last frame, which holds every bead.
     h5::SlabWriter<double> radius(f, g + "radius", n, 1), mass(f, g + "mass", n, 1);
-    h5::SlabWriter<std::int64_t> id(f, g + "id", n, 1);
     for (hsize_t b = 0; b < n; ++b) {
-      const std::uint32_t i = index_of_id[b];
-      radius.push({i == kNotPoured ? 0.0 : p.radius[i]});
-      mass.push({i == kNotPoured ? 0.0 : p.mass[i]});
-      id.push({static_cast<std::int64_t>(b)});
+      radius.push({p.radius[index_of_id[b]]});
+      mass.push({p.mass[index_of_id[b]]});
     }
     radius.finish();
     mass.finish();
-    id.finish();
+    f.attribute(g + "radius", "unit", std::string("d"));
+    f.attribute(g + "mass", "unit", std::string("m"));
   }
-  f.make_group("/particles/grains/box");
-  f.attribute("/particles/grains/box", "dimension", std::vector<std::int64_t>{3});
-  f.attribute("/particles/grains/box", "boundary", std::vector<std::string>{"none", "none", "none"});
+  f.make_group(g + "box");
+  f.integer_attribute(g + "box", "dimension", 3);
+  f.attribute(g + "box", "boundary", std::vector<std::string>{"none", "none", "none"});
 }
 
-// The trajectory frames a checkpoint holds, those recorded before it was written (rows by bead
-// id, NaN for a bead not yet poured), back as the protocol stored them: each frame with the
-// beads poured by then, here in id order (the writer orders rows by id anyway).
+// The trajectory frames a checkpoint holds, those recorded before it was written, back as the
+// protocol stored them: each frame with the beads poured by then, in id order. A bead is
+// absent from a frame where its `id` holds the fill value; files of run-file format 1 have a
+// time-independent `id` and mark absent beads by NaN positions instead.
 std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& path) {
-  const std::string p = "/particles/grains";
+  const std::string p = kGrains;
   std::vector<Frame> frames;
   if (!f.exists(p + "/position/value")) return frames;  // no frames recorded
   const std::vector<std::int64_t> steps = f.read_ints(p + "/position/step");
@@ -81,18 +115,30 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
   const std::size_t count = shape[0], n = shape[1];
   const std::vector<double> radius = f.read_doubles(p + "/radius"), mass = f.read_doubles(p + "/mass");
   if (radius.size() != n || mass.size() != n) throw h5::Error(path + ": grain radius or mass does not match the frames");
+  std::vector<std::int64_t> ids;
+  std::optional<std::int64_t> absent;
+  if (f.exists(p + "/id/value")) {
+    std::vector<hsize_t> id_shape;
+    ids = f.read_ints(p + "/id/value", &id_shape);
+    absent = f.int_fill_value(p + "/id/value");
+    if (id_shape.size() != 2 || id_shape[0] != count || id_shape[1] != n || !absent)
+      throw h5::Error(path + ": /particles/grains/id/value is not [frames, N] with a fill value");
+  }
   frames.resize(count);
   for (std::size_t k = 0; k < count; ++k) {
     Frame& frame = frames[k];
     frame.step = steps[k];
     frame.time = times[k];
-    for (std::size_t id = 0; id < n; ++id) {
-      const double* x = &position[(k * n + id) * 3];
-      if (std::isnan(x[0])) continue;  // not poured yet
+    for (std::size_t row = 0; row < n; ++row) {
+      const double* x = &position[(k * n + row) * 3];
+      if (absent ? ids[k * n + row] == *absent : std::isnan(x[0])) continue;  // not poured yet
+      if (absent && ids[k * n + row] != static_cast<std::int64_t>(row))
+        throw h5::Error(path + ": frame " + std::to_string(k) + " holds bead " + std::to_string(ids[k * n + row]) +
+                        " in row " + std::to_string(row) + "; dem keeps bead k in row k");
       frame.particles.position.emplace_back(x[0], x[1], x[2]);
-      frame.particles.radius.push_back(radius[id]);
-      frame.particles.mass.push_back(mass[id]);
-      frame.particles.id.push_back(static_cast<std::int64_t>(id));
+      frame.particles.radius.push_back(radius[row]);
+      frame.particles.mass.push_back(mass[row]);
+      frame.particles.id.push_back(static_cast<std::int64_t>(row));
     }
   }
   // One field at a time, so that no more than one field of every frame is held twice.

@@ -90,7 +90,10 @@ def read_run(path):
                     "position": "d", "velocity": "sqrt(g d)", "angular_velocity": "1/tau"}[name]
         for name, unit in (("radius", "d"), ("mass", "m"), ("id", "")):
             if name in grains:
-                run.particles[name] = np.asarray(grains[name][()])
-                run.units[name] = _unit(grains[name]) or unit
-        # Beads not yet poured in the last frame are NaN; the final frame has every bead.
+                item = grains[name]
+                # A time-dependent id (H5MD's varying particle number): its last frame.
+                item = item["value"] if isinstance(item, h5py.Group) else item
+                run.particles[name] = np.asarray(item[-1] if item.ndim == 2 else item[()])
+                run.units[name] = _unit(item) or unit
+        # The final frame has every bead (earlier ones mark beads not yet poured by id = -1).
         return run

@@ -10,6 +10,7 @@ add_executable(dem_tests
   thread_balance_test.cpp
   import_test.cpp
   validation_test.cpp
+  run_file_layout_test.cpp
   fuzz_regression_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
 target_include_directories(dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
@@ -25,3 +26,14 @@ foreach(case FullDiskWriteExitsOneAndKeepsTheEarlierFile ResumeOfACorruptOrNonHd
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_cli_test.sh $<TARGET_FILE:dem> ${case})
   set_tests_properties(DemCli.${case} PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
+
+# ParaView (pvpython) opening a run's XDMF sidecar: only where ParaView is installed (it is too
+# big for CI's machine), so the test is registered only if pvpython is found.
+find_program(SILOSCOPE_PVPYTHON pvpython)
+if(SILOSCOPE_PVPYTHON)
+  add_test(NAME DemParaView.XdmfPointsPerFrameAreThePouredBeads
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_xdmf_test.sh $<TARGET_FILE:dem>
+                   ${SILOSCOPE_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_xdmf_check.py)
+  set_tests_properties(DemParaView.XdmfPointsPerFrameAreThePouredBeads PROPERTIES TIMEOUT 300
+                       ENVIRONMENT OMP_NUM_THREADS=1)
+endif()

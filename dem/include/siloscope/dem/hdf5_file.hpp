@@ -65,6 +65,10 @@ class File {
   // A dataset written in pieces (see SlabWriter below): create() makes it, chunked and
   // compressed like write(..., true); write_slab() fills the block at `start` of size `count`.
   void create(const std::string& dataset, const std::vector<hsize_t>& shape, bool integers);
+  // The same for integers, with a fill value: what an element never written reads as (H5MD marks
+  // absent particles in a time-dependent `id` so). int_fill_value: none unless one was set.
+  void create_ints(const std::string& dataset, const std::vector<hsize_t>& shape, std::int64_t fill);
+  std::optional<std::int64_t> int_fill_value(const std::string& dataset) const;
   void write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
                   const std::vector<hsize_t>& count, std::span<const double> values);
   void write_slab(const std::string& dataset, const std::vector<hsize_t>& start,
@@ -79,6 +83,8 @@ class File {
   void attribute(const std::string& object, const std::string& name, double value);
   void attribute(const std::string& object, const std::string& name,
                  const std::vector<std::int64_t>& value);
+  // A scalar integer (the vector form above is a rank-1 array, even of one element).
+  void integer_attribute(const std::string& object, const std::string& name, std::int64_t value);
   void attribute(const std::string& object, const std::string& name,
                  const std::vector<std::string>& value);
 

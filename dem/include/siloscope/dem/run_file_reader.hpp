@@ -11,6 +11,14 @@
 
 namespace siloscope::dem {
 
+// The run file's layout revision, /h5md/creator@run_file_format (absent in files of format 1).
+//   1: trajectory rows of beads not yet poured hold NaN; box@dimension an array of one
+//   2: a time-dependent /particles/grains/id marks them by its fill value kAbsentId (H5MD's
+//      convention for a varying number of particles); box@dimension a scalar; units on the
+//      particle data. Readers of this code read both.
+inline constexpr int kRunFileFormat = 2;
+inline constexpr std::int64_t kAbsentId = -1;
+
 // What a reader needs of a finished run: the resolved scenario, slab edges, and every sample.
 struct RunData {
   std::string scenario_toml;
