@@ -7,8 +7,10 @@ namespace siloscope::dem {
 
 std::string sidecar_path(const std::string& run_path, const std::string& extension) {
   std::filesystem::path p(run_path);
-  if (p.extension() == ".h5") p.replace_extension(extension);
-  else p += extension;
+  if (p.extension() == ".h5")
+    p.replace_extension(extension);
+  else
+    p += extension;
   return p.string();
 }
 

@@ -23,7 +23,8 @@ std::vector<std::vector<double>> read_profile(const h5::File& f, const std::stri
   std::vector<hsize_t> shape;
   const std::vector<double> v = f.read_doubles("/observables/" + name + "/value", &shape);
   std::vector<std::vector<double>> out;
-  if (shape.size() != 2) throw h5::Error(f.path() + ": /observables/" + name + " is not [samples, slabs]");
+  if (shape.size() != 2)
+    throw h5::Error(f.path() + ": /observables/" + name + " is not [samples, slabs]");
   for (hsize_t s = 0; s < shape[0]; ++s)
     out.emplace_back(v.begin() + s * shape[1], v.begin() + (s + 1) * shape[1]);
   return out;
@@ -34,7 +35,8 @@ std::vector<std::vector<double>> read_profile(const h5::File& f, const std::stri
 // they read back to the very double the run used.
 double scenario_number(const h5::File& f, const std::string& key) {
   if (!f.has_attribute("/parameters", key))
-    throw h5::Error(f.path() + ": /parameters has no attribute " + key + " (not a run file of dem)");
+    throw h5::Error(f.path() + ": /parameters has no attribute " + key +
+                    " (not a run file of dem)");
   const std::string text = f.read_string_attribute("/parameters", key);
   std::size_t used = 0;
   double v = NAN;
@@ -44,7 +46,8 @@ double scenario_number(const h5::File& f, const std::string& key) {
     used = 0;
   }
   if (used != text.size() || !std::isfinite(v))
-    throw h5::Error(f.path() + ": /parameters@" + key + " is '" + text + "', not a finite number (corrupt run file)");
+    throw h5::Error(f.path() + ": /parameters@" + key + " is '" + text +
+                    "', not a finite number (corrupt run file)");
   return v;
 }
 
@@ -60,11 +63,14 @@ RunData read_run_file(const std::string& path) {
   r.gravity = scenario_number(f, "time.gravity");
   r.bead_mass = scenario_number(f, "particles.mass");
   if (!(r.diameter > 0) || !(r.bead_mass > 0) || !(r.silo_radius > r.diameter))
-    throw h5::Error(path + ": /parameters records a diameter, bead mass or silo radius no run can have (corrupt run file)");
+    throw h5::Error(path +
+                    ": /parameters records a diameter, bead mass or silo radius no run can have "
+                    "(corrupt run file)");
   r.slab_edges = f.read_doubles("/observables/slab_edges");
   r.sample_step = f.read_ints("/observables/sigma_zz/step");
   r.sample_time = f.read_doubles("/observables/sigma_zz/time");
-  for (double s : f.read_doubles("/observables/stage/value")) r.sample_stage.push_back(std::llround(s));
+  for (double s : f.read_doubles("/observables/stage/value"))
+    r.sample_stage.push_back(std::llround(s));
   r.apparent_mass = f.read_doubles("/observables/apparent_mass/value");
   r.filling_mass = f.read_doubles("/observables/filling_mass/value");
   r.kinetic_energy_per_bead = f.read_doubles("/observables/kinetic_energy_per_bead/value");

@@ -26,7 +26,8 @@ void write_text(const std::string& temporary, const std::string& path,
 // frame's true number of points. The rows are named by XDMF 3's HDF5 selection
 // "file:dataset|start:stride:count:dataspace" (ParaView's Xdmf3 reader shows no points for an
 // XDMF 2 HyperSlab item); the ids, which are the row numbers, serve as the vertex cells.
-void write_xdmf(std::ostream& out, const std::vector<FrameView>& frames, const std::string& h5_name) {
+void write_xdmf(std::ostream& out, const std::vector<FrameView>& frames,
+                const std::string& h5_name) {
   const std::size_t count = frames.size(), n = frames.back().beads;
   auto list = [](const std::vector<std::size_t>& v) {
     std::ostringstream o;
@@ -40,12 +41,14 @@ void write_xdmf(std::ostream& out, const std::vector<FrameView>& frames, const s
     std::vector<std::size_t> start, take, space, result;
     if (per_frame) start.push_back(f), take.push_back(1), space.push_back(count);
     start.push_back(0), take.push_back(beads), space.push_back(n), result.push_back(beads);
-    if (width) start.push_back(0), take.push_back(width), space.push_back(width), result.push_back(width);
+    if (width)
+      start.push_back(0), take.push_back(width), space.push_back(width), result.push_back(width);
     const std::vector<std::size_t> stride(start.size(), 1);
     std::ostringstream o;
-    o << "     <DataItem Dimensions=\"" << list(result) << "\" " << type << " Precision=\"8\" Format=\"HDF\">"
-      << h5_name << ":/particles/grains/" << dataset << "|" << list(start) << ":" << list(stride) << ":"
-      << list(take) << ":" << list(space) << "</DataItem>\n";
+    o << "     <DataItem Dimensions=\"" << list(result) << "\" " << type
+      << " Precision=\"8\" Format=\"HDF\">" << h5_name << ":/particles/grains/" << dataset << "|"
+      << list(start) << ":" << list(stride) << ":" << list(take) << ":" << list(space)
+      << "</DataItem>\n";
     return o.str();
   };
   const char* real = "NumberType=\"Float\"";
@@ -58,10 +61,11 @@ void write_xdmf(std::ostream& out, const std::vector<FrameView>& frames, const s
     if (beads == 0) continue;  // a frame before the first bead: no points to show
     out << "   <Grid Name=\"frame" << f << "\" GridType=\"Uniform\">\n"
         << "    <Time Value=\"" << frames[f].time << "\"/>\n"
-        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << beads << "\" NodesPerElement=\"1\">\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << beads
+        << "\" NodesPerElement=\"1\">\n"
         << rows(f, beads, "id/value", 0, true, integer) << "    </Topology>\n"
-        << "    <Geometry GeometryType=\"XYZ\">\n" << rows(f, beads, "position/value", 3, true, real)
-        << "    </Geometry>\n"
+        << "    <Geometry GeometryType=\"XYZ\">\n"
+        << rows(f, beads, "position/value", 3, true, real) << "    </Geometry>\n"
         << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
         << rows(f, beads, "velocity/value", 3, true, real) << "    </Attribute>\n"
         << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
@@ -92,12 +96,16 @@ void write_sidecars_to(Temporaries& files, const std::string& run_path, const Pr
       const Particles& p = protocol.frame_particles(fr, scratch);
       double top = 0.0;
       for (const Vec3& x : p.position) top = std::max(top, x.z());
-      out << "ITEM: TIMESTEP\n" << fr.step << "\nITEM: NUMBER OF ATOMS\n" << p.size()
-          << "\nITEM: BOX BOUNDS ff ff ff\n" << -radius << " " << radius << "\n" << -radius << " "
-          << radius << "\n0 " << top + 1.0 << "\nITEM: ATOMS id type x y z vx vy vz radius\n";
+      out << "ITEM: TIMESTEP\n"
+          << fr.step << "\nITEM: NUMBER OF ATOMS\n"
+          << p.size() << "\nITEM: BOX BOUNDS ff ff ff\n"
+          << -radius << " " << radius << "\n"
+          << -radius << " " << radius << "\n0 " << top + 1.0
+          << "\nITEM: ATOMS id type x y z vx vy vz radius\n";
       std::vector<std::size_t> order(p.size());
       for (std::size_t i = 0; i < p.size(); ++i) order[i] = i;
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
       for (std::size_t i : order)
         out << p.id[i] + 1 << " 1 " << p.position[i].x() << " " << p.position[i].y() << " "
             << p.position[i].z() << " " << p.velocity[i].x() << " " << p.velocity[i].y() << " "

@@ -25,12 +25,13 @@ struct Field {
   const char* unit;
   std::vector<Vec3> Particles::*values;
 };
-constexpr std::array<Field, 3> kFields = {{{"position", "d", &Particles::position},
-                                           {"velocity", "d/tau", &Particles::velocity},
-                                           {"angular_velocity", "1/tau", &Particles::angular_velocity}}};
+constexpr std::array<Field, 3> kFields = {
+    {{"position", "d", &Particles::position},
+     {"velocity", "d/tau", &Particles::velocity},
+     {"angular_velocity", "1/tau", &Particles::angular_velocity}}};
 
-void write_step_and_time(h5::File& f, const std::string& element, const std::vector<std::int64_t>& steps,
-                         const std::vector<double>& times) {
+void write_step_and_time(h5::File& f, const std::string& element,
+                         const std::vector<std::int64_t>& steps, const std::vector<double>& times) {
   f.write(element + "/step", steps, {steps.size()});
   f.write(element + "/time", times, {times.size()});
   f.attribute(element + "/time", "unit", std::string("tau"));
@@ -64,11 +65,13 @@ void write_frames(h5::File& f, const Protocol& protocol) {
     const hsize_t present = p.size();
     index_of_id.assign(n, kNotPoured);
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (static_cast<hsize_t>(p.id[i]) < present) index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
+      if (static_cast<hsize_t>(p.id[i]) < present)
+        index_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
     for (hsize_t id = 0; id < present; ++id)
       if (index_of_id[id] == kNotPoured)
-        throw h5::Error("frame " + std::to_string(k) + " does not hold beads 0 to " + std::to_string(present - 1) +
-                        " (bead " + std::to_string(id) + " is missing): the trajectory layout needs them");
+        throw h5::Error("frame " + std::to_string(k) + " does not hold beads 0 to " +
+                        std::to_string(present - 1) + " (bead " + std::to_string(id) +
+                        " is missing): the trajectory layout needs them");
     for (const Field& field : kFields) {
       h5::SlabWriter<double> rows(f, g + field.name + "/value", present, 3, k);
       const std::vector<Vec3>& values = p.*field.values;
@@ -110,11 +113,15 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
   const std::vector<double> times = f.read_doubles(p + "/position/time");
   std::vector<hsize_t> shape;
   const std::vector<double> position = f.read_doubles(p + "/position/value", &shape);
-  if (shape.size() != 3 || shape[2] != 3 || shape[0] != steps.size() || times.size() != steps.size())
-    throw h5::Error(path + ": /particles/grains/position is not [frames, N, 3] with a step and time per frame");
+  if (shape.size() != 3 || shape[2] != 3 || shape[0] != steps.size() ||
+      times.size() != steps.size())
+    throw h5::Error(
+        path + ": /particles/grains/position is not [frames, N, 3] with a step and time per frame");
   const std::size_t count = shape[0], n = shape[1];
-  const std::vector<double> radius = f.read_doubles(p + "/radius"), mass = f.read_doubles(p + "/mass");
-  if (radius.size() != n || mass.size() != n) throw h5::Error(path + ": grain radius or mass does not match the frames");
+  const std::vector<double> radius = f.read_doubles(p + "/radius"),
+                            mass = f.read_doubles(p + "/mass");
+  if (radius.size() != n || mass.size() != n)
+    throw h5::Error(path + ": grain radius or mass does not match the frames");
   std::vector<std::int64_t> ids;
   std::optional<std::int64_t> absent;
   if (f.exists(p + "/id/value")) {
@@ -133,8 +140,9 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
       const double* x = &position[(k * n + row) * 3];
       if (absent ? ids[k * n + row] == *absent : std::isnan(x[0])) continue;  // not poured yet
       if (absent && ids[k * n + row] != static_cast<std::int64_t>(row))
-        throw h5::Error(path + ": frame " + std::to_string(k) + " holds bead " + std::to_string(ids[k * n + row]) +
-                        " in row " + std::to_string(row) + "; dem keeps bead k in row k");
+        throw h5::Error(path + ": frame " + std::to_string(k) + " holds bead " +
+                        std::to_string(ids[k * n + row]) + " in row " + std::to_string(row) +
+                        "; dem keeps bead k in row k");
       frame.particles.position.emplace_back(x[0], x[1], x[2]);
       frame.particles.radius.push_back(radius[row]);
       frame.particles.mass.push_back(mass[row]);
@@ -144,7 +152,8 @@ std::vector<Frame> read_recorded_frames(const h5::File& f, const std::string& pa
   // One field at a time, so that no more than one field of every frame is held twice.
   for (const char* name : {"velocity", "angular_velocity"}) {
     const std::vector<double> value = f.read_doubles(p + "/" + name + "/value");
-    if (value.size() != position.size()) throw h5::Error(path + ": /particles/grains/" + name + " does not match position");
+    if (value.size() != position.size())
+      throw h5::Error(path + ": /particles/grains/" + name + " does not match position");
     for (std::size_t k = 0; k < count; ++k) {
       Particles& q = frames[k].particles;
       std::vector<Vec3>& out = std::string(name) == "velocity" ? q.velocity : q.angular_velocity;

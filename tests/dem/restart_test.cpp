@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -137,13 +138,12 @@ TEST(Restart, ResumedRunWithSpooledFramesIsBitIdentical) {
     const std::vector<double> a = h5::File::open_read(from_memory).read_doubles(dataset),
                               b = h5::File::open_read(from_spool).read_doubles(dataset);
     ASSERT_EQ(a.size(), b.size()) << name;
-    std::size_t unpoured = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      unpoured += std::isnan(a[i]);
-      ASSERT_TRUE(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i]))) << name << " element " << i;
-    }
-    EXPECT_GT(unpoured, 0u) << name;  // the early frames have rows for beads not yet poured
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << name << " element " << i;
   }
+  const std::vector<std::int64_t> a = h5::File::open_read(from_memory).read_ints("/particles/grains/id/value"),
+                                  b = h5::File::open_read(from_spool).read_ints("/particles/grains/id/value");
+  EXPECT_EQ(a, b);
+  EXPECT_GT(std::count(a.begin(), a.end(), kAbsentId), 0);  // the early frames have rows for beads not yet poured
   for (const std::string& path : {checkpoint, from_memory, from_spool}) std::filesystem::remove(path);
   std::filesystem::remove_all(spool);
 }

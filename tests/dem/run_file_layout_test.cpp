@@ -2,7 +2,6 @@
 // particle data, beads not yet poured marked by the fill value of a time-dependent id; the XDMF
 // sidecar shows each frame's poured beads only; a resume reads this layout and the older one.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -21,13 +20,15 @@ namespace {
 
 // Poured in three batches of 40, with frames every 0.5 tau: the early frames hold 40 or 80.
 Scenario poured_in_batches() {
-  return Scenario::resolve("", "run file layout test",
-                           {"particles.count=120", "silo.radius=2.5", "pour.volume_fraction=0.2",
-                            "pour.batch_size=40", "settle.max_time=2", "output.frame_interval=0.5"});
+  return Scenario::resolve(
+      "", "run file layout test",
+      {"particles.count=120", "silo.radius=2.5", "pour.volume_fraction=0.2", "pour.batch_size=40",
+       "settle.max_time=2", "output.frame_interval=0.5"});
 }
 
 std::string temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / ("siloscope_layout_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("siloscope_layout_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir.string();
 }
@@ -65,13 +66,15 @@ std::string RunFileLayout::path_;
 
 TEST_F(RunFileLayout, BoxDimensionIsAScalarAttribute) {
   const h5::File f = h5::File::open_read(path_);
-  const hid_t attribute = H5Aopen_by_name(f.id(), "/particles/grains/box", "dimension", H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t attribute =
+      H5Aopen_by_name(f.id(), "/particles/grains/box", "dimension", H5P_DEFAULT, H5P_DEFAULT);
   ASSERT_GE(attribute, 0);
   const hid_t space = H5Aget_space(attribute);
   EXPECT_EQ(H5Sget_simple_extent_type(space), H5S_SCALAR);
   H5Sclose(space);
   H5Aclose(attribute);
-  EXPECT_EQ(f.read_ints_attribute("/particles/grains/box", "dimension"), std::vector<std::int64_t>{3});
+  EXPECT_EQ(f.read_ints_attribute("/particles/grains/box", "dimension"),
+            std::vector<std::int64_t>{3});
   EXPECT_EQ(f.read_strings_attribute("/particles/grains/box", "boundary"),
             (std::vector<std::string>{"none", "none", "none"}));
 }
@@ -79,13 +82,19 @@ TEST_F(RunFileLayout, BoxDimensionIsAScalarAttribute) {
 TEST_F(RunFileLayout, ParticleDataCarryTheirUnits) {
   const h5::File f = h5::File::open_read(path_);
   const std::string g = "/particles/grains/";
-  for (const auto& [dataset, unit] : std::vector<std::pair<std::string, std::string>>{
-           {"position/value", "d"}, {"velocity/value", "d/tau"}, {"angular_velocity/value", "1/tau"},
-           {"position/time", "tau"}, {"id/time", "tau"}, {"radius", "d"}, {"mass", "m"}}) {
+  for (const auto& [dataset, unit] :
+       std::vector<std::pair<std::string, std::string>>{{"position/value", "d"},
+                                                        {"velocity/value", "d/tau"},
+                                                        {"angular_velocity/value", "1/tau"},
+                                                        {"position/time", "tau"},
+                                                        {"id/time", "tau"},
+                                                        {"radius", "d"},
+                                                        {"mass", "m"}}) {
     ASSERT_TRUE(f.has_attribute(g + dataset, "unit")) << dataset;
     EXPECT_EQ(f.read_string_attribute(g + dataset, "unit"), unit) << dataset;
   }
-  EXPECT_EQ(f.read_ints_attribute("/h5md/creator", "run_file_format"), std::vector<std::int64_t>{kRunFileFormat});
+  EXPECT_EQ(f.read_ints_attribute("/h5md/creator", "run_file_format"),
+            std::vector<std::int64_t>{kRunFileFormat});
 }
 
 TEST_F(RunFileLayout, IdFillValueMarksTheBeadsNotYetPoured) {
@@ -112,7 +121,8 @@ TEST_F(RunFileLayout, IdFillValueMarksTheBeadsNotYetPoured) {
   }
   for (double x : position) ASSERT_FALSE(std::isnan(x));  // no NaN marks any more
   // The last frame holds every bead.
-  for (std::size_t row = 0; row < 120; ++row) EXPECT_EQ(ids[(shape[0] - 1) * 120 + row], static_cast<std::int64_t>(row));
+  for (std::size_t row = 0; row < 120; ++row)
+    EXPECT_EQ(ids[(shape[0] - 1) * 120 + row], static_cast<std::int64_t>(row));
 }
 
 TEST_F(RunFileLayout, XdmfPointCountPerFrameIsTheNumberOfPresentBeads) {
@@ -123,10 +133,13 @@ TEST_F(RunFileLayout, XdmfPointCountPerFrameIsTheNumberOfPresentBeads) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string xdmf = text.str();
-  // Per frame: the points, and the rows its geometry reads (XDMF 3: file:dataset|start:stride:count:space).
-  const std::regex grid(R"re(<Grid Name="frame(\d+)"[^>]*>\s*<Time Value="[^"]*"/>\s*<Topology TopologyType="Polyvertex" NumberOfElements="(\d+)"[^]*?<Geometry GeometryType="XYZ">\s*<DataItem Dimensions="(\d+) 3"[^>]*>[^<|]*/position/value\|(\d+) 0 0:1 1 1:1 (\d+) 3:(\d+) (\d+) 3<)re");
+  // Per frame: the points, and the rows its geometry reads (XDMF 3:
+  // file:dataset|start:stride:count:space).
+  const std::regex grid(
+      R"re(<Grid Name="frame(\d+)"[^>]*>\s*<Time Value="[^"]*"/>\s*<Topology TopologyType="Polyvertex" NumberOfElements="(\d+)"[^]*?<Geometry GeometryType="XYZ">\s*<DataItem Dimensions="(\d+) 3"[^>]*>[^<|]*/position/value\|(\d+) 0 0:1 1 1:1 (\d+) 3:(\d+) (\d+) 3<)re");
   std::vector<std::size_t> counts;
-  for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), grid); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), grid); it != std::sregex_iterator();
+       ++it) {
     const std::size_t k = counts.size();
     EXPECT_EQ(std::stoul((*it)[1]), k);
     EXPECT_EQ((*it)[2], (*it)[3]) << "frame " << k << ": points and geometry rows differ";
@@ -142,7 +155,8 @@ TEST_F(RunFileLayout, XdmfPointCountPerFrameIsTheNumberOfPresentBeads) {
   std::ifstream dump(sidecar_path(path_, ".dump"));
   std::vector<std::size_t> atoms;
   for (std::string line; std::getline(dump, line);)
-    if (line == "ITEM: NUMBER OF ATOMS" && std::getline(dump, line)) atoms.push_back(std::stoul(line));
+    if (line == "ITEM: NUMBER OF ATOMS" && std::getline(dump, line))
+      atoms.push_back(std::stoul(line));
   EXPECT_EQ(atoms, present);
 }
 
@@ -150,7 +164,8 @@ TEST_F(RunFileLayout, XdmfPointCountPerFrameIsTheNumberOfPresentBeads) {
 // from the one before it (NaN rows for the beads not yet poured, a time-independent id).
 TEST(RunFileLayoutResume, CheckpointFramesReadBackFromBothLayouts) {
   const std::string dir = temp_dir();
-  const std::string checkpoint = dir + "/pouring.h5.checkpoint", old_layout = dir + "/old.h5.checkpoint";
+  const std::string checkpoint = dir + "/pouring.h5.checkpoint",
+                    old_layout = dir + "/old.h5.checkpoint";
   Protocol first(poured_in_batches());
   first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
   first.set_stop_time(1.2);
@@ -163,7 +178,8 @@ TEST(RunFileLayoutResume, CheckpointFramesReadBackFromBothLayouts) {
     std::vector<double> position = f.read_doubles(g + "/position/value", &shape);
     const std::vector<std::int64_t> ids = f.read_ints(g + "/id/value");
     for (std::size_t row = 0; row < ids.size(); ++row)
-      if (ids[row] == kAbsentId) for (int c = 0; c < 3; ++c) position[3 * row + c] = NAN;
+      if (ids[row] == kAbsentId)
+        for (int c = 0; c < 3; ++c) position[3 * row + c] = NAN;
     f.remove(g + "/position/value");
     f.write(g + "/position/value", position, shape, true);
     f.remove(g + "/id");

@@ -34,8 +34,10 @@ struct RunData {
   std::vector<std::string> stage_ended_by;
   // [sample][slab]
   std::vector<std::vector<double>> sigma_zz, sigma_zz_kinetic, volume_fraction, sigma_rr_wall,
-      tau_rz_wall, wall_mobilisation, sigma_zz_cg, volume_fraction_cg, pair_histogram, wall_histogram;
-  std::vector<double> floor_coulomb_share, momentum_residual, floor_stress_force, floor_stress_profile;
+      tau_rz_wall, wall_mobilisation, sigma_zz_cg, volume_fraction_cg, pair_histogram,
+      wall_histogram;
+  std::vector<double> floor_coulomb_share, momentum_residual, floor_stress_force,
+      floor_stress_profile;
   std::vector<double> batch_filling_mass, batch_apparent_mass;  // batch filling, if any
   double silo_radius = 0.0;
   double mu_cylinder = 0.0;
