@@ -11,7 +11,8 @@
 #include <stdexcept>
 
 #include "siloscope/dem/hdf5_file.hpp"
-#include "siloscope/dem/run_file.hpp"
+#include "siloscope/dem/run_file_paths.hpp"
+#include "siloscope/dem/run_file_reader.hpp"
 #include "siloscope/dem/version.hpp"
 
 namespace siloscope::compare {

@@ -8,7 +8,7 @@
 
 #include "siloscope/compare/profile_data.hpp"
 #include "siloscope/dem/column_analysis.hpp"
-#include "siloscope/dem/run_file.hpp"
+#include "siloscope/dem/run_file_reader.hpp"
 
 namespace siloscope::compare {
 
