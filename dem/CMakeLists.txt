@@ -1,6 +1,7 @@
 add_library(siloscope_dem
   src/neighbor_list.cpp
   src/simulation.cpp
+  src/force_step.cpp
   src/scenario.cpp
   src/pour.cpp
   src/measure.cpp

@@ -1,6 +1,8 @@
-// Velocity-Verlet stepping (translation and rotation, as LAMMPS nve/sphere), force evaluation
-// over the half list with a race-free gather, and the wall contacts.
+// Velocity-Verlet stepping (translation and rotation, as LAMMPS nve/sphere), the wall contact
+// lists, and the state for restarts. The force evaluation is force_step.cpp.
 #include "siloscope/dem/simulation.hpp"
+
+#include "siloscope/dem/bead_sizes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -144,214 +146,6 @@ Vec3 Simulation::wall_shear_on(WallKind kind, std::size_t i) const {
   return of_record(list.record_of, list.shear, i);
 }
 
-void Simulation::compute_forces(double closing_kick) {
-  if (needs_rebuild_) {
-    rebuild_neighbors();
-  } else if (2.0 * contact_drift_ >= 0.999 * contact_skin_) {
-    // A pair left out of the contact list may have closed its gap (0.999: a margin far above the
-    // rounding of the positions): select it again for these positions.
-    contact_skin_ = next_contact_skin();
-    neighbors_.select_contacts(particles_, contact_skin_);
-    contact_drift_ = 0.0;
-    ++contact_selections_;
-  }
-  const std::size_t n = particles_.size();
-  const double dt = settings_.dt;
-  const ContactParameters& law = settings_.contact;
-  PairList& pl = neighbors_.pairs();
-  // Released after a run (release_pair_results): every pair of the list writes its result before
-  // any gather reads it.
-  if (pl.output.size() != pl.contact_list_size()) pl.output.assign(pl.contact_list_size(), PairList::Output{});
-  // Pass 1: every pair once, its results stored at its entry in the partner j's incoming list (no
-  // two threads write one place); the row's own side (gravity, then the forces on i in row order)
-  // is summed here.
-  const Vec3 g = settings_.gravity;
-  std::array<ContactParameters, kWallCount> wall_law;
-  std::array<std::size_t, kWallCount> enabled{};
-  std::size_t enabled_count = 0;
-  bool walls_changed = false;
-  for (std::size_t k = 0; k < kWallCount; ++k) {
-    wall_law[k] = law;
-    wall_law[k].mu = settings_.walls[k].mu;
-    const Wall& wall = settings_.walls[k];
-    const WallContactList& list = wall_contacts_[k];
-    // Lists again when a wall was switched on or off, or has moved skin/2 since its list.
-    walls_changed = walls_changed ||
-                    (wall.enabled ? list.record_of.size() != n ||
-                                        std::abs(wall.position - list.wall_position_at_build) > 0.5 * settings_.skin
-                                  : !list.record_of.empty());
-    if (wall.enabled) enabled[enabled_count++] = k;
-  }
-  if (walls_changed) rebuild_wall_contacts(nullptr);
-  // For equal beads, shared values with the per-bead bits.
-  const EqualBeads* equal = equal_beads_ ? &*equal_beads_ : nullptr;
-  const double closing_kick_per_mass = equal ? closing_kick / equal->mass : 0.0;
-  const double closing_kick_per_inertia = equal ? closing_kick / equal->inertia() : 0.0;
-  // Rows go in fixed blocks, whatever the thread count: a block's contact list is gathered into
-  // lanes (ContactBatch), evaluated a SIMD vector at a time with its history in place (the open
-  // pairs get zeros there), and scattered back in row order. Blocks of 64 rows (a batch of ~180
-  // contacts, 36 kB) ran 8-12% faster than blocks of 16 on the benchmark work, 128 no faster.
-  constexpr std::size_t kRows = kRowsPerBlock;
-  const std::size_t blocks = (n + kRows - 1) / kRows;
-  const auto team = static_cast<std::size_t>(omp_get_max_threads());
-  if (workspaces_.size() < team) workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}});
-  balance_.prepare(team, blocks);
-#pragma omp parallel num_threads(static_cast<int>(team))
-  {
-    // The hot loops use raw pointers, taken once by each thread: a store through a double may
-    // alias the std::vectors' own pointers, and would make the compiler load each again after it
-    // (and the region's shared variables too, which it reaches by reference).
-    const Vec3* const x = particles_.position.data();
-    Vec3* const v = particles_.velocity.data();
-    Vec3* const w = particles_.angular_velocity.data();
-    const double* const a = particles_.radius.data();
-    const double* const m = particles_.mass.data();
-    Vec3* const force_on = particles_.force.data();
-    Vec3* const torque_on = particles_.torque.data();
-    const std::uint32_t* const contact_start = pl.contact_start.data();
-    const std::uint32_t* const contact_end = pl.contact_end.data();
-    const std::uint32_t* const partner = pl.partner.data();
-    const std::uint32_t* const incoming_start = pl.incoming_start.data();
-    const std::uint32_t* const incoming_pair = pl.incoming_pair.data();
-    const std::uint32_t* const output_of = pl.output_of.data();
-    double* const pair_shear = pl.shear.lanes();
-    PairList::Output* const pair_output = pl.output.data();
-    // Pass 2 for particle i, given the sums of its own row: the results of its pairs as partner j
-    // (its incoming entries, in pair order) and its wall contacts; then, within a step, velocity
-    // Verlet's second half kick (while the bead is in cache). No pair reads the bead's velocity after this: its own row is done, and
-    // its incoming pairs, the only other rows that have it as partner, are done before pass 2.
-    std::array<const std::int32_t*, kWallCount> wall_record_of{};  // of the enabled walls, in order
-    for (std::size_t e = 0; e < enabled_count; ++e) wall_record_of[e] = wall_contacts_[enabled[e]].record_of.data();
-    const std::uint8_t* const wall_records = wall_records_.data();
-    const auto finish = [&](std::size_t i, Vec3 f, Vec3 t) SILOSCOPE_HOT_LAMBDA {
-      for (std::uint32_t q = incoming_start[i]; q < incoming_start[i + 1]; ++q) {
-        f -= pair_output[q].force;
-        t -= pair_output[q].partner_torque;
-      }
-      // (Most beads are far from every wall: one byte tells.)
-      const std::size_t walls_near = enabled_count != 0 && wall_records[i] != 0 ? enabled_count : 0;
-      for (std::size_t e = 0; e < walls_near; ++e) {
-        const std::int32_t record = wall_record_of[e][i];
-        if (record < 0) continue;  // too far from the wall to touch it before the next list
-        const std::size_t k = enabled[e];
-        WallContactList& list = wall_contacts_[k];
-        const Wall& wall = settings_.walls[k];
-        const bool apart = wall.clearly_apart(x[i], a[i]);
-        const auto [gap, normal] = apart ? Wall::Surface{a[i], Vec3::UnitZ()} : wall.surface(x[i]);
-        Vec3& shear = list.shear[record];
-        Vec3& wall_force = list.force[record];
-        std::uint8_t& touching = list.touching[record];
-        if (gap >= a[i]) {
-          // Contact open: history deleted. Beads that were not touching this wall either hold
-          // zeros already (touching), so they cost a byte's load and no store.
-          if (touching) {
-            shear.setZero();
-            wall_force.setZero();
-            touching = 0;
-          }
-          continue;
-        }
-        // The wall is the contact partner j with infinite mass (docs/physics.md, Walls).
-        ContactState c;
-        c.normal = normal;
-        c.overlap = a[i] - gap;
-        const double arm = lever_arm(a[i], c.overlap);
-        c.relative_velocity = v[i] - wall.velocity - arm * w[i].cross(normal);
-        c.hertz_diameter = 2.0 * a[i];
-        c.effective_mass = m[i];
-        const ContactForce fw = hertz_history_force(wall_law[k], c, shear, dt);
-        shear = fw.shear;
-        wall_force = fw.normal_force + fw.tangential_force;
-        touching = 1;
-        f += wall_force;
-        t += (-arm * normal).cross(fw.tangential_force);
-      }
-      force_on[i] = f;
-      torque_on[i] = t;
-      if (closing_kick != 0.0) {
-        v[i] += (equal ? closing_kick_per_mass : closing_kick / m[i]) * f;
-        w[i] += (equal ? closing_kick_per_inertia : closing_kick / particles_.inertia(i)) * t;
-      }
-    };
-    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    ForceWorkspace& workspace = workspaces_[thread];
-    ContactBatch& batch = workspace.batch;
-    // Pass 2 runs right after a block's pass 1, while the block's pairs are still in cache, for
-    // every particle whose incoming pairs all belong to this thread's rows (so are done: they
-    // precede it). The others, near the start of the thread's rows, wait for the barrier. The
-    // order of every sum is the same either way.
-    // balance_ gives range r of blocks to thread r (and, should the team be smaller than asked,
-    // ranges r, r + team size, ... in turn). A range runs in order, so every row from its first
-    // up to the current one is done when a gather runs.
-    std::vector<std::uint32_t>& deferred = workspace.deferred;
-    deferred.clear();
-    const auto members = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t range = thread; range < team; range += members) {
-      const double started = omp_get_wtime();
-      const std::size_t own_blocks_begin = balance_.begin(range), own_blocks_end = balance_.end(range);
-      if (own_blocks_begin >= own_blocks_end) continue;
-      const std::uint32_t own_first_contact = contact_start[own_blocks_begin * kRows];
-      for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
-        const std::size_t first = b * kRows;
-        const std::size_t last = std::min(n, first + kRows);
-        // The block's contacts are lanes [0, count) of the batch and of the history, contact
-        // block_first + q in lane q (PairList).
-        const std::uint32_t block_first = contact_start[first];
-        batch.reset(contact_end[last - 1] - block_first, equal);
-        // (Row values go into locals: the stores below could otherwise alias them.)
-        const auto fill_batch = [&](auto&& add) SILOSCOPE_HOT_LAMBDA {
-          for (std::size_t i = first; i < last; ++i) {
-            const Vec3 x_i = x[i], v_i = v[i], w_i = w[i];
-            const double a_i = a[i], m_i = m[i];
-            for (std::uint32_t k = contact_start[i]; k < contact_end[i]; ++k) {
-              const std::uint32_t j = partner[k];
-              add(x_i - x[j], v_i - v[j], w_i, w[j], a_i, a[j], m_i, m[j]);
-            }
-          }
-        };
-        if (equal) {
-          fill_batch([&](const Vec3& d, const Vec3& u, const Vec3& w_i, const Vec3& w_j, double, double,
-                         double, double) { batch.add_equal(d, u, w_i, w_j); });
-        } else {
-          fill_batch([&](const Vec3& d, const Vec3& u, const Vec3& w_i, const Vec3& w_j, double a_i,
-                         double a_j, double m_i, double m_j) { batch.add(d, u, w_i, w_j, a_i, a_j, m_i, m_j); });
-        }
-        batch.evaluate(law, dt, pair_shear + shear_offset(block_first));
-        const ContactBatch::Columns out = batch.columns();
-        for (std::size_t i = first; i < last; ++i) {
-          Vec3 f = m[i] * g;
-          Vec3 t = Vec3::Zero();
-          for (std::uint32_t k = contact_start[i]; k < contact_end[i]; ++k) {
-            const double* const c = out.contact(k - block_first);
-            const Vec3 force = ContactBatch::Columns::get(c, kForce);
-            pair_output[output_of[k]] = {force, ContactBatch::Columns::get(c, kTorquePartner)};
-            f += force;
-            t -= ContactBatch::Columns::get(c, kTorqueArmRow);
-          }
-          // Incoming pairs are listed in pair order, so the first is the earliest row's.
-          const std::uint32_t q0 = incoming_start[i];
-          if (q0 == incoming_start[i + 1] || incoming_pair[q0] >= own_first_contact) {
-            finish(i, f, t);
-          } else {
-            force_on[i] = f;
-            torque_on[i] = t;
-            deferred.push_back(static_cast<std::uint32_t>(i));
-          }
-        }
-      }
-      balance_.record(range, omp_get_wtime() - started);
-    }
-#pragma omp barrier
-    // Every row's pass 1 is done.
-    const double resumed = omp_get_wtime();
-    for (const std::uint32_t i : deferred) finish(i, force_on[i], torque_on[i]);
-    // The balance counts this thread's work on both sides of the barrier, not its wait.
-    balance_.record(thread, omp_get_wtime() - resumed);
-  }
-  balance_.end_step();
-  forces_valid_ = true;
-}
-
 void Simulation::release_pair_results() {
   std::vector<PairList::Output>().swap(neighbors_.pairs().output);
 }
@@ -367,43 +161,32 @@ void Simulation::step() {
   // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
   const auto team = static_cast<std::size_t>(omp_get_max_threads());
   balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
-  // Equal beads: one division for all (with the per-bead bits).
-  const bool equal = equal_beads_.has_value();
-  const double equal_inverse_mass = equal ? 1.0 / equal_beads_->mass : 0.0;
-  const double equal_inverse_inertia = equal ? 1.0 / equal_beads_->inertia() : 0.0;
 #pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq, max_speed_sq)
   {
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     const auto members = static_cast<std::size_t>(omp_get_num_threads());
-    // Raw pointers, taken by each thread (as in compute_forces: no reloads of the vectors'
-    // data pointers per bead).
+    // Raw pointers, taken by each thread (as in the force loop: no reloads of the vectors' data
+    // pointers per bead).
     Vec3* const x = p.position.data();
     Vec3* const v = p.velocity.data();
     Vec3* const w = p.angular_velocity.data();
     const Vec3* const f = p.force.data();
     const Vec3* const t = p.torque.data();
     const Vec3* const x_build = position_at_build_.data();
-    const auto kick_and_drift = [&](std::size_t begin, std::size_t end, auto&& inverse_mass,
-                                    auto&& inverse_inertia) SILOSCOPE_HOT_LAMBDA {
-      for (std::size_t i = begin; i < end; ++i) {
-        v[i] += half * inverse_mass(i) * f[i];
-        w[i] += half * inverse_inertia(i) * t[i];
-        x[i] += dt * v[i];
-        max_speed_sq = std::max(max_speed_sq, v[i].squaredNorm());
-        max_sq = std::max(max_sq, (x[i] - x_build[i]).squaredNorm());
+    with_bead_sizes(equal_beads_, p, [&](const auto& sizes) SILOSCOPE_HOT_LAMBDA {
+      const auto inverse_mass = sizes.per_mass(1.0);
+      const auto inverse_inertia = sizes.per_inertia(1.0);
+      for (std::size_t range = thread; range < team; range += members) {
+        const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
+        for (std::size_t i = balance_.begin(range) * kRowsPerBlock; i < end; ++i) {
+          v[i] += half * inverse_mass(i) * f[i];
+          w[i] += half * inverse_inertia(i) * t[i];
+          x[i] += dt * v[i];
+          max_speed_sq = std::max(max_speed_sq, v[i].squaredNorm());
+          max_sq = std::max(max_sq, (x[i] - x_build[i]).squaredNorm());
+        }
       }
-    };
-    for (std::size_t range = thread; range < team; range += members) {
-      const std::size_t begin = balance_.begin(range) * kRowsPerBlock;
-      const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
-      if (equal) {
-        kick_and_drift(begin, end, [&](std::size_t) { return equal_inverse_mass; },
-                       [&](std::size_t) { return equal_inverse_inertia; });
-      } else {
-        kick_and_drift(begin, end, [&](std::size_t i) { return 1.0 / p.mass[i]; },
-                       [&](std::size_t i) { return 1.0 / p.inertia(i); });
-      }
-    }
+    });
   }
   for (Wall& wall : settings_.walls) {
     // Planes move with their velocity; the cylinder's geometry is invariant along its axis.

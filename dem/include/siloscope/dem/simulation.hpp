@@ -121,8 +121,26 @@ class Simulation {
  private:
   void rebuild_neighbors();
   // Forces and torques of the current positions; with closing_kick = dt/2 (inside step()) also
-  // velocity Verlet's second half kick with them.
+  // velocity Verlet's second half kick with them. Its steps are in force_step.cpp.
   void compute_forces(double closing_kick = 0.0);
+  // The neighbour list rebuilt when a bead moved skin/2, else the contact list selected again
+  // when a left-out pair may have closed its gap.
+  void select_contacts();
+  // The enabled walls, in order, with their contact law and lists.
+  struct ActiveWalls {
+    std::size_t count = 0;
+    std::array<std::size_t, kWallCount> index{};
+    std::array<ContactParameters, kWallCount> law{};  // the pairs' law with the wall's mu
+    std::array<const std::int32_t*, kWallCount> record_of{};
+  };
+  // The wall lists built again when stale (a wall switched on or off, or moved skin/2).
+  ActiveWalls renew_wall_contacts();
+  struct ForceViews;
+  template <class Sizes>
+  struct ForceStep;
+  // Pass 1 and 2 of the force loop over the threads, for the beads' sizes (bead_sizes.hpp).
+  template <class Sizes>
+  void evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, double closing_kick);
   void check_finite() const;
   // Sets equal_beads_ from the particles (after any change to them).
   void find_equal_beads();

@@ -1,0 +1,297 @@
+// The force loop: forces and torques of the current positions over the half list, with a
+// race-free gather, the wall contacts and velocity Verlet's closing half kick.
+//
+// A step of it, in order: select (the neighbour list rebuilt, or the contact list selected again,
+// and the wall lists renewed when stale); then, per block of rows, fill and evaluate (the block's
+// contacts gathered into lanes and evaluated by the contact law) and scatter (each pair's result
+// stored at its entry in the partner's incoming list, the row's own sums formed); then, per bead,
+// gather with walls (its incoming pairs and its wall contacts) and kick.
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <utility>
+
+#include "siloscope/dem/bead_sizes.hpp"
+#include "siloscope/dem/simulation.hpp"
+
+namespace siloscope::dem {
+
+void Simulation::select_contacts() {
+  if (needs_rebuild_) {
+    rebuild_neighbors();
+  } else if (2.0 * contact_drift_ >= 0.999 * contact_skin_) {
+    // A pair left out of the contact list may have closed its gap (0.999: a margin far above the
+    // rounding of the positions): select it again for these positions.
+    contact_skin_ = next_contact_skin();
+    neighbors_.select_contacts(particles_, contact_skin_);
+    contact_drift_ = 0.0;
+    ++contact_selections_;
+  }
+}
+
+Simulation::ActiveWalls Simulation::renew_wall_contacts() {
+  const std::size_t n = particles_.size();
+  ActiveWalls active;
+  bool stale = false;
+  for (std::size_t k = 0; k < kWallCount; ++k) {
+    const Wall& wall = settings_.walls[k];
+    const WallContactList& list = wall_contacts_[k];
+    // Lists again when a wall was switched on or off, or has moved skin/2 since its list.
+    stale = stale || (wall.enabled ? list.record_of.size() != n ||
+                                         std::abs(wall.position - list.wall_position_at_build) >
+                                             0.5 * settings_.skin
+                                   : !list.record_of.empty());
+    if (wall.enabled) active.index[active.count++] = k;
+  }
+  if (stale) rebuild_wall_contacts(nullptr);
+  for (std::size_t e = 0; e < active.count; ++e) {
+    const std::size_t k = active.index[e];
+    active.law[e] = settings_.contact;
+    active.law[e].mu = settings_.walls[k].mu;
+    active.record_of[e] = wall_contacts_[k].record_of.data();
+  }
+  return active;
+}
+
+void Simulation::compute_forces(double closing_kick) {
+  select_contacts();
+  const ActiveWalls walls = renew_wall_contacts();
+  PairList& pl = neighbors_.pairs();
+  // Released after a run (release_pair_results): every pair of the list writes its result before
+  // any gather reads it.
+  if (pl.output.size() != pl.contact_list_size())
+    pl.output.assign(pl.contact_list_size(), PairList::Output{});
+  with_bead_sizes(equal_beads_, particles_,
+                  [&](const auto& sizes) { evaluate_forces(sizes, walls, closing_kick); });
+  forces_valid_ = true;
+}
+
+// The hot loops use raw pointers, taken once by each thread: a store through a double may alias
+// the std::vectors' own pointers, and would make the compiler load each again after it (and the
+// region's shared variables too, which it reaches by reference).
+struct Simulation::ForceViews {
+  const Vec3* x;
+  Vec3* v;
+  Vec3* w;
+  Vec3* force_on;
+  Vec3* torque_on;
+  const std::uint32_t* contact_start;
+  const std::uint32_t* contact_end;
+  const std::uint32_t* partner;
+  const std::uint32_t* incoming_start;
+  const std::uint32_t* incoming_pair;
+  const std::uint32_t* output_of;
+  double* pair_shear;
+  PairList::Output* pair_output;
+  const std::uint8_t* wall_records;
+
+  ForceViews(Particles& p, PairList& pl, const std::vector<std::uint8_t>& walls)
+      : x(p.position.data()),
+        v(p.velocity.data()),
+        w(p.angular_velocity.data()),
+        force_on(p.force.data()),
+        torque_on(p.torque.data()),
+        contact_start(pl.contact_start.data()),
+        contact_end(pl.contact_end.data()),
+        partner(pl.partner.data()),
+        incoming_start(pl.incoming_start.data()),
+        incoming_pair(pl.incoming_pair.data()),
+        output_of(pl.output_of.data()),
+        pair_shear(pl.shear.lanes()),
+        pair_output(pl.output.data()),
+        wall_records(walls.data()) {}
+};
+
+// One thread's part of a force evaluation: the steps a block of rows and a bead go through.
+template <class Sizes>
+struct Simulation::ForceStep {
+  Simulation& sim;
+  const ForceViews view;
+  const ActiveWalls walls;  // (a copy per thread, as the views)
+  const Sizes sizes;
+  const ContactParameters law;
+  const Vec3 g;
+  const double dt;
+  const double closing_kick;
+  const decltype(std::declval<const Sizes&>().per_mass(0.0)) kick_per_mass;
+  const decltype(std::declval<const Sizes&>().per_inertia(0.0)) kick_per_inertia;
+
+  ForceStep(Simulation& s, const ActiveWalls& active, const Sizes& bead_sizes, double kick)
+      : sim(s),
+        view(s.particles_, s.neighbors_.pairs(), s.wall_records_),
+        walls(active),
+        sizes(bead_sizes),
+        law(s.settings_.contact),
+        g(s.settings_.gravity),
+        dt(s.settings_.dt),
+        closing_kick(kick),
+        kick_per_mass(bead_sizes.per_mass(kick)),
+        kick_per_inertia(bead_sizes.per_inertia(kick)) {}
+
+  // The contacts of rows [first, last) into the batch's lanes (contact block_first + q in lane q,
+  // PairList), evaluated with their history in place (the open pairs get zeros there).
+  SILOSCOPE_HOT_INLINE void fill_and_evaluate(ContactBatch& batch, std::size_t first,
+                                              std::size_t last, std::uint32_t block_first) const {
+    batch.reset(view.contact_end[last - 1] - block_first, sizes.equal());
+    for (std::size_t i = first; i < last; ++i) {
+      // (Row values go into locals: the batch's stores could otherwise alias them.)
+      const Vec3 x_i = view.x[i], v_i = view.v[i], w_i = view.w[i];
+      const auto row = sizes.row(i);
+      for (std::uint32_t k = view.contact_start[i]; k < view.contact_end[i]; ++k) {
+        const std::uint32_t j = view.partner[k];
+        row.add(batch, x_i - view.x[j], v_i - view.v[j], w_i, view.w[j], j);
+      }
+    }
+    batch.evaluate(law, dt, view.pair_shear + shear_offset(block_first));
+  }
+
+  // Pass 1's results of rows [first, last): each pair's stored at its entry in the partner j's
+  // incoming list (no two threads write one place), the row's own side summed (gravity, then the
+  // forces on i in row order). A bead whose incoming pairs are all done (rows of this thread's
+  // range, from own_first_contact on, which precede it) is gathered now, while its pairs are in
+  // cache; the others wait in `deferred` for the barrier.
+  SILOSCOPE_HOT_INLINE void scatter(const ContactBatch& batch, std::size_t first, std::size_t last,
+                                    std::uint32_t block_first, std::uint32_t own_first_contact,
+                                    std::vector<std::uint32_t>& deferred) const {
+    const ContactBatch::Columns out = batch.columns();
+    for (std::size_t i = first; i < last; ++i) {
+      Vec3 f = sizes.mass(i) * g;
+      Vec3 t = Vec3::Zero();
+      for (std::uint32_t k = view.contact_start[i]; k < view.contact_end[i]; ++k) {
+        const double* const c = out.contact(k - block_first);
+        const Vec3 force = ContactBatch::Columns::get(c, kForce);
+        view.pair_output[view.output_of[k]] = {force,
+                                               ContactBatch::Columns::get(c, kTorquePartner)};
+        f += force;
+        t -= ContactBatch::Columns::get(c, kTorqueArmRow);
+      }
+      // Incoming pairs are listed in pair order, so the first is the earliest row's.
+      const std::uint32_t q0 = view.incoming_start[i];
+      if (q0 == view.incoming_start[i + 1] || view.incoming_pair[q0] >= own_first_contact) {
+        gather_with_walls_and_kick(i, f, t);
+      } else {
+        view.force_on[i] = f;
+        view.torque_on[i] = t;
+        deferred.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+  }
+
+  // Pass 2 for bead i, given the sums of its own row: the results of its pairs as partner j (its
+  // incoming entries, in pair order) and its wall contacts; then the kick, while the bead is in
+  // cache. No pair reads the bead's velocity after this: its own row is done, and its incoming
+  // pairs, the only other rows that have it as partner, are done before pass 2.
+  SILOSCOPE_HOT_INLINE void gather_with_walls_and_kick(std::size_t i, Vec3 f, Vec3 t) const {
+    for (std::uint32_t q = view.incoming_start[i]; q < view.incoming_start[i + 1]; ++q) {
+      f -= view.pair_output[q].force;
+      t -= view.pair_output[q].partner_torque;
+    }
+    // (Most beads are far from every wall: one byte tells.)
+    const std::size_t walls_near = walls.count != 0 && view.wall_records[i] != 0 ? walls.count : 0;
+    for (std::size_t e = 0; e < walls_near; ++e) add_wall_contact(e, i, f, t);
+    view.force_on[i] = f;
+    view.torque_on[i] = t;
+    kick(i, f, t);
+  }
+
+  // Bead i against active wall e: the wall is the contact partner j with infinite mass
+  // (docs/physics.md, Walls).
+  SILOSCOPE_HOT_INLINE void add_wall_contact(std::size_t e, std::size_t i, Vec3& f, Vec3& t) const {
+    const std::int32_t record = walls.record_of[e][i];
+    if (record < 0) return;  // too far from the wall to touch it before the next list
+    const std::size_t k = walls.index[e];
+    WallContactList& list = sim.wall_contacts_[k];
+    const Wall& wall = sim.settings_.walls[k];
+    const double a_i = sizes.radius(i);
+    const bool apart = wall.clearly_apart(view.x[i], a_i);
+    const auto [gap, normal] = apart ? Wall::Surface{a_i, Vec3::UnitZ()} : wall.surface(view.x[i]);
+    Vec3& shear = list.shear[record];
+    Vec3& wall_force = list.force[record];
+    std::uint8_t& touching = list.touching[record];
+    if (gap >= a_i) {
+      // Contact open: history deleted. Beads that were not touching this wall either hold zeros
+      // already (touching), so they cost a byte's load and no store.
+      if (touching) {
+        shear.setZero();
+        wall_force.setZero();
+        touching = 0;
+      }
+      return;
+    }
+    ContactState c;
+    c.normal = normal;
+    c.overlap = a_i - gap;
+    const double arm = lever_arm(a_i, c.overlap);
+    c.relative_velocity = view.v[i] - wall.velocity - arm * view.w[i].cross(normal);
+    c.hertz_diameter = 2.0 * a_i;
+    c.effective_mass = sizes.mass(i);
+    const ContactForce fw = hertz_history_force(walls.law[e], c, shear, dt);
+    shear = fw.shear;
+    wall_force = fw.normal_force + fw.tangential_force;
+    touching = 1;
+    f += wall_force;
+    t += (-arm * normal).cross(fw.tangential_force);
+  }
+
+  // Velocity Verlet's second half kick, within a step (closing_kick = dt/2).
+  SILOSCOPE_HOT_INLINE void kick(std::size_t i, const Vec3& f, const Vec3& t) const {
+    if (closing_kick == 0.0) return;
+    view.v[i] += kick_per_mass(i) * f;
+    view.w[i] += kick_per_inertia(i) * t;
+  }
+};
+
+template <class Sizes>
+void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls,
+                                 double closing_kick) {
+  const std::size_t n = particles_.size();
+  // Rows go in fixed blocks, whatever the thread count: a block's contact list is gathered into
+  // lanes (ContactBatch), evaluated a SIMD vector at a time with its history in place, and
+  // scattered back in row order. Blocks of 64 rows (a batch of ~180 contacts, 36 kB) ran 8-12%
+  // faster than blocks of 16 on the benchmark work, 128 no faster.
+  constexpr std::size_t kRows = kRowsPerBlock;
+  const std::size_t blocks = (n + kRows - 1) / kRows;
+  const auto team = static_cast<std::size_t>(omp_get_max_threads());
+  if (workspaces_.size() < team)
+    workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}});
+  balance_.prepare(team, blocks);
+#pragma omp parallel num_threads(static_cast <int>(team))
+  {
+    const ForceStep<Sizes> step(*this, walls, sizes, closing_kick);
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    ForceWorkspace& workspace = workspaces_[thread];
+    // balance_ gives range r of blocks to thread r (and, should the team be smaller than asked,
+    // ranges r, r + team size, ... in turn). A range runs in order, so every row from its first up
+    // to the current one is done when a gather runs. The order of every sum is the same whether a
+    // bead is gathered at once or after the barrier.
+    std::vector<std::uint32_t>& deferred = workspace.deferred;
+    deferred.clear();
+    const auto members = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t range = thread; range < team; range += members) {
+      const double started = omp_get_wtime();
+      const std::size_t own_blocks_begin = balance_.begin(range),
+                        own_blocks_end = balance_.end(range);
+      if (own_blocks_begin >= own_blocks_end) continue;
+      const std::uint32_t own_first_contact = step.view.contact_start[own_blocks_begin * kRows];
+      for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
+        const std::size_t first = b * kRows;
+        const std::size_t last = std::min(n, first + kRows);
+        const std::uint32_t block_first = step.view.contact_start[first];
+        step.fill_and_evaluate(workspace.batch, first, last, block_first);
+        step.scatter(workspace.batch, first, last, block_first, own_first_contact, deferred);
+      }
+      balance_.record(range, omp_get_wtime() - started);
+    }
+#pragma omp barrier
+    // Every row's pass 1 is done.
+    const double resumed = omp_get_wtime();
+    for (const std::uint32_t i : deferred)
+      step.gather_with_walls_and_kick(i, step.view.force_on[i], step.view.torque_on[i]);
+    // The balance counts this thread's work on both sides of the barrier, not its wait.
+    balance_.record(thread, omp_get_wtime() - resumed);
+  }
+  balance_.end_step();
+}
+
+}  // namespace siloscope::dem
