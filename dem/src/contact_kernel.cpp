@@ -61,24 +61,17 @@ static_assert(kContactBlock % Lane::size() == 0);
         return Triple<Lane>{choose(touching, value.x, zero), choose(touching, value.y, zero),
                             choose(touching, value.z, zero)};
       };
-      ContactLanes<Lane> c;
-      c.normal = d / r;
-      c.overlap = contact - r;
-      const Lane h = Lane(0.5) * c.overlap;
-      const Triple<Lane> arm_spin = (a_i - h) * load3(kSpinRow, at) + (a_j - h) * load3(kSpinPartner, at);
-      c.relative_velocity = load3(kVelocity, at) - cross(arm_spin, c.normal);
-      c.hertz_diameter = contact;  // the mean diameter; d for equal beads
-      c.effective_mass = effective_mass;
-      const ContactForceLanes<Lane> cf = hertz_history_force(law, c, load3(0, history), dt);
-      // Torques about each centre with the contact point mid-overlap (lever_arm): on i
-      // -(a_i - h) n x F_t, on j -(a_j - h) n x F_t.
-      const Triple<Lane> torque_axis = cross(c.normal, cf.tangential_force);
-      store3(0, history, or_zero(cf.shear));
-      store3(kForce, at, or_zero(cf.normal_force + cf.tangential_force));
-      // On j: -(a_j - h) n x F_t, formed as the gather did from the positions, (a_j - h)/r
-      // (x_i - x_j) x F (n x F = n x F_t), so that it rounds as before.
-      store3(kTorquePartner, at, or_zero(((a_j - h) / r) * cross(d, cf.normal_force + cf.tangential_force)));
-      store3(kTorqueArmRow, at, or_zero((a_i - h) * torque_axis));
+      const Lane overlap = contact - r;
+      // d = a_i + a_j: the mean diameter, d for equal beads.
+      const SpherePartner<Lane> partner{a_j, load3(kSpinPartner, at), contact, effective_mass};
+      const SphereContact<Lane> cs = contact_on_sphere(law, partner, a_i, load3(kSpinRow, at), overlap, d / r,
+                                                       load3(kVelocity, at), load3(0, history), dt);
+      store3(0, history, or_zero(cs.law.shear));
+      store3(kForce, at, or_zero(cs.force));
+      // On j: -(a_j - h) n x F_t, h = delta/2, formed from the positions as (a_j - h)/r (x_i - x_j) x F
+      // (n x F = n x F_t).
+      store3(kTorquePartner, at, or_zero((lever_arm(a_j, overlap) / r) * cross(d, cs.force)));
+      store3(kTorqueArmRow, at, or_zero(-cs.torque));
     }
   };
   if (equal) {

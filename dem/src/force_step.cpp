@@ -196,7 +196,7 @@ struct Simulation::ForceStep {
   }
 
   // Bead i against active wall e: the wall is the contact partner j with infinite mass
-  // (docs/physics.md, Walls).
+  // (docs/physics.md, Walls), through the pairs' own contact path (contact_on_sphere).
   SILOSCOPE_HOT_INLINE void add_wall_contact(std::size_t e, std::size_t i, Vec3& f, Vec3& t) const {
     const std::int32_t record = walls.record_of[e][i];
     if (record < 0) return;  // too far from the wall to touch it before the next list
@@ -219,19 +219,15 @@ struct Simulation::ForceStep {
       }
       return;
     }
-    ContactState c;
-    c.normal = normal;
-    c.overlap = a_i - gap;
-    const double arm = lever_arm(a_i, c.overlap);
-    c.relative_velocity = view.v[i] - wall.velocity - arm * view.w[i].cross(normal);
-    c.hertz_diameter = 2.0 * a_i;
-    c.effective_mass = sizes.mass(i);
-    const ContactForce fw = hertz_history_force(walls.law[e], c, shear, dt);
-    shear = fw.shear;
-    wall_force = fw.normal_force + fw.tangential_force;
+    const WallPartner partner{2.0 * a_i, sizes.mass(i)};
+    const SphereContact<double> c =
+        contact_on_sphere(walls.law[e], partner, a_i, triple(view.w[i]), a_i - gap, triple(normal),
+                          triple(view.v[i] - wall.velocity), triple(shear), dt);
+    shear = vec3(c.law.shear);
+    wall_force = vec3(c.force);
     touching = 1;
     f += wall_force;
-    t += (-arm * normal).cross(fw.tangential_force);
+    t += vec3(c.torque);
   }
 
   // Velocity Verlet's second half kick, within a step (closing_kick = dt/2).

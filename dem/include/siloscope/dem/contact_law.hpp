@@ -29,7 +29,10 @@ struct ContactParameters {
 // that the two arms of a pair add up to the centre distance. With the arm a_i of docs/physics.md the
 // pair's torques would not balance the moment of its forces: angular momentum would drift by
 // (delta/d) of the tangential impulse at every contact. The difference is O(delta/d) ~ 1e-3.
-inline double lever_arm(double radius, double overlap) { return radius - 0.5 * overlap; }
+template <class Real>
+SILOSCOPE_HOT_INLINE Real lever_arm(const Real& radius, const Real& overlap) {
+  return radius - Real(0.5) * overlap;
+}
 
 // Everything the law needs about one contact at this instant.
 struct ContactState {
@@ -142,6 +145,79 @@ SILOSCOPE_HOT_INLINE ContactForce hertz_history_force(const ContactParameters& p
   const ContactForceLanes<double> f = hertz_history_force(p, lanes, triple(shear), dt);
   return {vec3(f.normal_force), vec3(f.tangential_force), vec3(f.shear), f.sliding};
 }
+
+// ---- One contact of sphere i, from its geometry to its torques.
+// The partner j is another sphere or a wall, a body of infinite mass and no spin (docs/physics.md,
+// Walls). Given the overlap delta, the normal n (from j to i) and v_i - v_j, the contact point is
+// mid-overlap (lever_arm), the relative velocity there adds the spins' part, the law gives F_n
+// and F_t (eqs. 3-5), and the torque on i is -(a_i - delta/2) n x F_t. A partner kind gives its
+// hertz diameter d and effective mass, and forms the two spin sums in an order of rounding of its
+// own (so that the results of either kind keep their bits): the spins' velocity at the contact
+// point and the torque on i.
+template <class Real>
+struct SphereContact {
+  ContactForceLanes<Real> law;
+  Triple<Real> force;   // F_n + F_t on i
+  Triple<Real> torque;  // on i, about its centre
+};
+
+template <class Real, class Partner>
+SILOSCOPE_HOT_INLINE SphereContact<Real> contact_on_sphere(const ContactParameters& p,
+                                                           const Partner& j, const Real& a_i,
+                                                           const Triple<Real>& w_i,
+                                                           const Real& overlap,
+                                                           const Triple<Real>& normal,
+                                                           const Triple<Real>& velocity,
+                                                           const Triple<Real>& shear, double dt) {
+  const Real arm = lever_arm(a_i, overlap);
+  ContactLanes<Real> c;
+  c.normal = normal;
+  c.overlap = overlap;
+  c.relative_velocity = velocity - j.spin_velocity(arm, w_i, normal, overlap);
+  c.hertz_diameter = j.hertz_diameter;
+  c.effective_mass = j.effective_mass;
+  SphereContact<Real> out;
+  out.law = hertz_history_force(p, c, shear, dt);
+  out.force = out.law.normal_force + out.law.tangential_force;
+  out.torque = j.torque_on_sphere(arm, normal, out.law.tangential_force);
+  return out;
+}
+
+// Partner j another sphere, radius a_j and spin w_j: d = a_i + a_j (the mean diameter), m_eff =
+// m_i m_j / (m_i + m_j).
+template <class Real>
+struct SpherePartner {
+  Real radius;
+  Triple<Real> spin;
+  Real hertz_diameter;
+  Real effective_mass;
+  // ((a_i - delta/2) w_i + (a_j - delta/2) w_j) x n
+  SILOSCOPE_HOT_INLINE Triple<Real> spin_velocity(const Real& arm_i, const Triple<Real>& w_i,
+                                                  const Triple<Real>& n, const Real& overlap) const {
+    return cross(arm_i * w_i + lever_arm(radius, overlap) * spin, n);
+  }
+  // -((a_i - delta/2) (n x F_t))
+  SILOSCOPE_HOT_INLINE Triple<Real> torque_on_sphere(const Real& arm_i, const Triple<Real>& n,
+                                                     const Triple<Real>& f_t) const {
+    return -(arm_i * cross(n, f_t));
+  }
+};
+
+// Partner j a wall: infinite mass and no spin, so m_eff = m_i; d = 2 a_i.
+struct WallPartner {
+  double hertz_diameter;
+  double effective_mass;
+  // (a_i - delta/2) (w_i x n)
+  Triple<double> spin_velocity(double arm_i, const Triple<double>& w_i, const Triple<double>& n,
+                               double) const {
+    return arm_i * cross(w_i, n);
+  }
+  // (-(a_i - delta/2) n) x F_t
+  Triple<double> torque_on_sphere(double arm_i, const Triple<double>& n,
+                                  const Triple<double>& f_t) const {
+    return cross(-arm_i * n, f_t);
+  }
+};
 
 // Elastic energy stored in the normal Hertzian spring: integral of sqrt(x/d) k_n x dx from 0 to
 // delta = (2/5) k_n delta^{5/2} / sqrt(d). Used by the energy tests.
