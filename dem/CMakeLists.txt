@@ -28,6 +28,7 @@ target_link_libraries(siloscope_run_file PUBLIC ${HDF5_C_LIBRARIES})
 add_library(siloscope_dem
   src/neighbor_list.cpp
   src/simulation.cpp
+  src/force_step.cpp
   src/scenario_simulation.cpp
   src/pour.cpp
   src/measure.cpp

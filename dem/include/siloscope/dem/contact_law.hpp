@@ -1,24 +1,19 @@
 // The Hertzian history-dependent contact law of the paper (eqs. 3-5, docs/physics.md): a stateless
-// kernel of overlap, normal, relative velocity and tangential history.
+// kernel of overlap, normal, relative velocity and tangential history,
+//   F = F_n + F_t                                               (eq. 3)
+//   F_n = sqrt(delta/d) (k_n delta n - m_eff gamma_n v_n)        (eq. 4)
+//   F_t = sqrt(delta/d) (-k_t Delta s_t - m_eff gamma_t v_t)     (eq. 5)
+// with |F_t| capped at mu |F_n| (Coulomb). It is written once for one contact or one contact per
+// SIMD lane (simd.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "siloscope/dem/simd.hpp"
+
 namespace siloscope::dem {
-
-using Vec3 = Eigen::Vector3d;
-
-// The kernel runs once per contact per step inside the force loop; GCC otherwise keeps it out of
-// line (a call, and an 80-byte result through memory, per contact: measured, bench/README.md).
-#if defined(__GNUC__)
-#define SILOSCOPE_HOT_INLINE [[gnu::always_inline]] inline
-#define SILOSCOPE_HOT_LAMBDA __attribute__((always_inline))
-#else
-#define SILOSCOPE_HOT_INLINE inline
-#define SILOSCOPE_HOT_LAMBDA
-#endif
 
 // Material constants of one kind of contact (particle-particle, or particle-wall with that wall's
 // friction). Units: k in m g/d, gamma in 1/tau, all per docs/physics.md.
@@ -34,7 +29,10 @@ struct ContactParameters {
 // that the two arms of a pair add up to the centre distance. With the arm a_i of docs/physics.md the
 // pair's torques would not balance the moment of its forces: angular momentum would drift by
 // (delta/d) of the tangential impulse at every contact. The difference is O(delta/d) ~ 1e-3.
-inline double lever_arm(double radius, double overlap) { return radius - 0.5 * overlap; }
+template <class Real>
+SILOSCOPE_HOT_INLINE Real lever_arm(const Real& radius, const Real& overlap) {
+  return radius - Real(0.5) * overlap;
+}
 
 // Everything the law needs about one contact at this instant.
 struct ContactState {
@@ -51,61 +49,6 @@ struct ContactForce {
   Vec3 shear;             // updated elastic shear displacement Delta s_t
   bool sliding = false;   // Coulomb cap was active
 };
-
-// The law is written once, for a number type `Real` that is either `double` (one contact) or a
-// SIMD vector of doubles such as std::experimental::native_simd<double> (one contact per lane, the
-// force loop's batches). Every operation is element-wise, so a lane gets the same bits as the
-// scalar evaluation of its contact. Triple<Real> holds the x, y, z components of one 3-vector per
-// lane (structure of arrays: Eigen's fixed 3-vectors have no lane layout).
-template <class Real>
-struct Triple {
-  Real x, y, z;
-};
-template <class Real>
-SILOSCOPE_HOT_INLINE Triple<Real> operator+(const Triple<Real>& a, const Triple<Real>& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class Real>
-SILOSCOPE_HOT_INLINE Triple<Real> operator-(const Triple<Real>& a, const Triple<Real>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-template <class Real>
-SILOSCOPE_HOT_INLINE Triple<Real> operator-(const Triple<Real>& a) {
-  return {-a.x, -a.y, -a.z};
-}
-template <class Real>
-SILOSCOPE_HOT_INLINE Triple<Real> operator*(const Real& s, const Triple<Real>& a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class Real>
-SILOSCOPE_HOT_INLINE Triple<Real> operator/(const Triple<Real>& a, const Real& s) {
-  return {a.x / s, a.y / s, a.z / s};
-}
-// Same association as Eigen's dot, squaredNorm and cross on Vector3d: (x + y) + z.
-template <class Real>
-SILOSCOPE_HOT_INLINE Real dot(const Triple<Real>& a, const Triple<Real>& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-template <class Real>
-SILOSCOPE_HOT_INLINE Triple<Real> cross(const Triple<Real>& a, const Triple<Real>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline Triple<double> triple(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-inline Vec3 vec3(const Triple<double>& t) { return {t.x, t.y, t.z}; }
-
-// Lane selection: `choose(m, a, b)` is a where m holds, else b; `any_lane(m)` whether m holds
-// anywhere. For SIMD masks these go through the mask type's own where/any_of (found by ADL).
-inline double choose(bool m, double a, double b) { return m ? a : b; }
-template <class Mask, class Real>
-SILOSCOPE_HOT_INLINE Real choose(const Mask& m, const Real& a, Real b) {
-  where(m, b) = a;
-  return b;
-}
-inline bool any_lane(bool m) { return m; }
-template <class Mask>
-SILOSCOPE_HOT_INLINE bool any_lane(const Mask& m) {
-  return any_of(m);
-}
 
 // One contact per lane: what the law needs at this instant (see ContactState) ...
 template <class Real>
@@ -202,6 +145,79 @@ SILOSCOPE_HOT_INLINE ContactForce hertz_history_force(const ContactParameters& p
   const ContactForceLanes<double> f = hertz_history_force(p, lanes, triple(shear), dt);
   return {vec3(f.normal_force), vec3(f.tangential_force), vec3(f.shear), f.sliding};
 }
+
+// ---- One contact of sphere i, from its geometry to its torques.
+// The partner j is another sphere or a wall, a body of infinite mass and no spin (docs/physics.md,
+// Walls). Given the overlap delta, the normal n (from j to i) and v_i - v_j, the contact point is
+// mid-overlap (lever_arm), the relative velocity there adds the spins' part, the law gives F_n
+// and F_t (eqs. 3-5), and the torque on i is -(a_i - delta/2) n x F_t. A partner kind gives its
+// hertz diameter d and effective mass, and forms the two spin sums in an order of rounding of its
+// own (so that the results of either kind keep their bits): the spins' velocity at the contact
+// point and the torque on i.
+template <class Real>
+struct SphereContact {
+  ContactForceLanes<Real> law;
+  Triple<Real> force;   // F_n + F_t on i
+  Triple<Real> torque;  // on i, about its centre
+};
+
+template <class Real, class Partner>
+SILOSCOPE_HOT_INLINE SphereContact<Real> contact_on_sphere(const ContactParameters& p,
+                                                           const Partner& j, const Real& a_i,
+                                                           const Triple<Real>& w_i,
+                                                           const Real& overlap,
+                                                           const Triple<Real>& normal,
+                                                           const Triple<Real>& velocity,
+                                                           const Triple<Real>& shear, double dt) {
+  const Real arm = lever_arm(a_i, overlap);
+  ContactLanes<Real> c;
+  c.normal = normal;
+  c.overlap = overlap;
+  c.relative_velocity = velocity - j.spin_velocity(arm, w_i, normal, overlap);
+  c.hertz_diameter = j.hertz_diameter;
+  c.effective_mass = j.effective_mass;
+  SphereContact<Real> out;
+  out.law = hertz_history_force(p, c, shear, dt);
+  out.force = out.law.normal_force + out.law.tangential_force;
+  out.torque = j.torque_on_sphere(arm, normal, out.law.tangential_force);
+  return out;
+}
+
+// Partner j another sphere, radius a_j and spin w_j: d = a_i + a_j (the mean diameter), m_eff =
+// m_i m_j / (m_i + m_j).
+template <class Real>
+struct SpherePartner {
+  Real radius;
+  Triple<Real> spin;
+  Real hertz_diameter;
+  Real effective_mass;
+  // ((a_i - delta/2) w_i + (a_j - delta/2) w_j) x n
+  SILOSCOPE_HOT_INLINE Triple<Real> spin_velocity(const Real& arm_i, const Triple<Real>& w_i,
+                                                  const Triple<Real>& n, const Real& overlap) const {
+    return cross(arm_i * w_i + lever_arm(radius, overlap) * spin, n);
+  }
+  // -((a_i - delta/2) (n x F_t))
+  SILOSCOPE_HOT_INLINE Triple<Real> torque_on_sphere(const Real& arm_i, const Triple<Real>& n,
+                                                     const Triple<Real>& f_t) const {
+    return -(arm_i * cross(n, f_t));
+  }
+};
+
+// Partner j a wall: infinite mass and no spin, so m_eff = m_i; d = 2 a_i.
+struct WallPartner {
+  double hertz_diameter;
+  double effective_mass;
+  // (a_i - delta/2) (w_i x n)
+  Triple<double> spin_velocity(double arm_i, const Triple<double>& w_i, const Triple<double>& n,
+                               double) const {
+    return arm_i * cross(w_i, n);
+  }
+  // (-(a_i - delta/2) n) x F_t
+  Triple<double> torque_on_sphere(double arm_i, const Triple<double>& n,
+                                  const Triple<double>& f_t) const {
+    return cross(-arm_i * n, f_t);
+  }
+};
 
 // Elastic energy stored in the normal Hertzian spring: integral of sqrt(x/d) k_n x dx from 0 to
 // delta = (2/5) k_n delta^{5/2} / sqrt(d). Used by the energy tests.
