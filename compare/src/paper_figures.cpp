@@ -14,10 +14,15 @@
 #include "siloscope/compare/paper_run.hpp"
 #include "siloscope/compare/pipeline.hpp"
 #include "siloscope/compare/report.hpp"
+#include "siloscope/dem/stage.hpp"
 
 namespace siloscope::compare {
 namespace fs = std::filesystem;
 namespace {
+
+// The stages as run files name them.
+const std::string kSettle(dem::to_string(dem::Stage::settle));
+const std::string kMotion(dem::to_string(dem::Stage::motion));
 
 std::string g(double v) {
   if (!std::isfinite(v)) return "NaN";
@@ -128,7 +133,7 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
       if (r.batch_filling_mass.size() < 2) continue;
       fill.push_back(r.batch_filling_mass);
       app.push_back(r.batch_apparent_mass);
-      const std::size_t s = r.last_sample_of("settle");
+      const std::size_t s = r.last_sample_of(kSettle);
       // The column after its final settle counts as the last point.
       fill.back().push_back(r.filling_mass.at(s));
       app.back().push_back(r.apparent_mass.at(s));
@@ -164,7 +169,7 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
     std::vector<double> fit_fill, fit_app;
     try {
       EnsembleOptions eo;
-      eo.stage = "settle";
+      eo.stage = kSettle;
       const CaseAnalysis a = analyze(make_ensemble(runs, paths, eo), AnalysisOptions{});
       if (a.apparent_mass && a.apparent_mass_source == "batch filling") {
         for (const FittedParameter& q : a.apparent_mass->parameters)
@@ -289,11 +294,11 @@ std::string time_series_figure(const PaperRun& run, const fs::path& dir,
   }
   const Point& p = points.front();
   const dem::RunData r = read_run(run.cases[p.cases.front()].run_path().string());
-  const double settle_end = r.sample_time.at(r.last_sample_of("settle"));
+  const double settle_end = r.sample_time.at(r.last_sample_of(kSettle));
   std::ostringstream profiles, series;
   std::vector<std::size_t> picks;
   for (std::size_t s = 0; s < r.sample_time.size(); ++s)
-    if (r.sample_stage[s] >= 1 && (s == r.last_sample_of("settle") || r.sample_stage[s] >= 2))
+    if (r.sample_stage[s] >= 1 && (s == r.last_sample_of(kSettle) || r.sample_stage[s] >= 2))
       picks.push_back(s);
   std::vector<double> zc;
   for (std::size_t k = 0; k + 1 < r.slab_edges.size(); ++k)
@@ -320,12 +325,12 @@ std::string time_series_figure(const PaperRun& run, const fs::path& dir,
   for (std::size_t i : p.cases) all.push_back(read_run(run.cases[i].run_path().string()));
   series << "# t (tau from the end of settle)  M_app/M_fill (seed 1), mean, se, wall share, pair "
             "share\n";
-  const std::size_t s0 = r.last_sample_of("settle");
+  const std::size_t s0 = r.last_sample_of(kSettle);
   for (std::size_t s : picks) {
     // Seeds settle for different times: their samples are aligned on the end of the settle.
     std::vector<double> ratios;
     for (const dem::RunData& q : all) {
-      const std::size_t sq = q.last_sample_of("settle") + (s - s0);
+      const std::size_t sq = q.last_sample_of(kSettle) + (s - s0);
       if (sq < q.apparent_mass.size()) ratios.push_back(q.apparent_mass[sq] / q.filling_mass[sq]);
     }
     const SeedMean m = seed_mean(ratios);
@@ -415,11 +420,11 @@ std::string write_paper_results(const PaperRun& run, const fs::path& results,
     for (const Point& p : points) done += p.cases.size();
     if (!points.empty()) {
       const std::vector<PointResult> relaxed = profile_rows(run, points, "relax");
-      const std::vector<PointResult> poured = profile_rows(run, points, "settle");
+      const std::vector<PointResult> poured = profile_rows(run, points, kSettle);
       const ReportContext context = context_for(run, "relax");
       const OutputFiles files = write_outputs(results / "fig5", relaxed, context, true, gnuplot);
       const OutputFiles files_before = write_outputs(results / "fig5" / "before-motion", poured,
-                                                     context_for(run, "settle"), true, gnuplot);
+                                                     context_for(run, kSettle), true, gnuplot);
       if (!files.plot_notice.empty()) notes += files.plot_notice + "\n";
       if (!files_before.plot_notice.empty()) notes += files_before.plot_notice + "\n";
       out << "# Fig. 5: stress profiles after the wall motion, with the fits\n\n"
@@ -432,7 +437,7 @@ std::string write_paper_results(const PaperRun& run, const fs::path& results,
       for (const Point& p : points)
         for (std::size_t i : p.cases) {
           const dem::RunData r = read_run(run.cases[i].run_path().string());
-          const std::size_t s0 = r.last_sample_of("settle"), s1 = r.last_sample_of("motion");
+          const std::size_t s0 = r.last_sample_of(kSettle), s1 = r.last_sample_of(kMotion);
           const std::uint64_t seed = run.plan.cases[i].seed;
           wall[seed].push_back(r.wall_coulomb_share[s1] - r.wall_coulomb_share[s0]);
           pair[seed].push_back(r.pair_coulomb_share[s1] - r.pair_coulomb_share[s0]);

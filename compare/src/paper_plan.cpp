@@ -8,6 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "siloscope/dem/scenario.hpp"
+#include "siloscope/dem/stage.hpp"
+
 namespace siloscope::compare {
 namespace {
 
@@ -23,7 +26,11 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-std::string set(const std::string& key, double value) { return key + "=" + text(value); }
+namespace keys = dem::scenario_keys;
+using dem::MovingWall;
+using dem::Stage;
+
+std::string stage_name(Stage stage) { return std::string(dem::to_string(stage)); }
 
 // The geometry of one bead size, in that bead's own units (d = 1).
 struct Geometry {
@@ -58,14 +65,14 @@ Geometry geometry_of(const PaperScale& s, double d) {
 
 std::vector<std::string> common_sets(const PaperScale& s, const Geometry& g, std::uint64_t seed,
                                      double mu_w) {
-  return {"preset=paper",
-          set("silo.radius", g.radius),
-          set("particles.count", static_cast<double>(g.count)),
-          "seed=" + std::to_string(seed),
-          set("walls.mu_cylinder", mu_w),
-          set("pour.volume_fraction", s.pour_fraction),
-          set("pour.z_top", g.z_top),
-          set("settle.ke_threshold", s.ke_threshold)};
+  return {keys::preset.set("paper"),
+          keys::silo_radius.set(g.radius),
+          keys::particle_count.set(static_cast<std::int64_t>(g.count)),
+          keys::seed.set(seed),
+          keys::mu_cylinder.set(mu_w),
+          keys::pour_volume_fraction.set(s.pour_fraction),
+          keys::pour_z_top.set(g.z_top),
+          keys::settle_ke_threshold.set(s.ke_threshold)};
 }
 
 void finish(PaperCase& c) {
@@ -98,15 +105,15 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
   double pour_steps = 0.0;
   for (long k = 1; k <= n_batches; ++k)
     pour_steps += steps(per_batch) * static_cast<double>(std::min(g.count, k * batch));
-  c.stages.push_back({"pour", per_batch * n_batches, pour_steps});
-  c.stages.push_back({"settle", s.batch_settle, steps(s.batch_settle) * g.count});
+  c.stages.push_back({stage_name(Stage::pour), per_batch * n_batches, pour_steps});
+  c.stages.push_back({stage_name(Stage::settle), s.batch_settle, steps(s.batch_settle) * g.count});
   c.spec.label =
       "fig" + figure + " mu_w=" + text(mu_w) + " d=" + text(d) + " seed=" + std::to_string(seed);
   c.spec.sets = common_sets(s, g, seed, mu_w);
-  c.spec.sets.push_back("pour.settle_batches=true");
-  c.spec.sets.push_back("pour.batch_size=" + std::to_string(batch));
-  c.spec.sets.push_back(set("settle.max_time", s.batch_settle));
-  c.spec.sets.push_back("motion.wall=none");
+  c.spec.sets.push_back(keys::pour_settle_batches.set(true));
+  c.spec.sets.push_back(keys::pour_batch_size.set(static_cast<std::int64_t>(batch)));
+  c.spec.sets.push_back(keys::settle_max_time.set(s.batch_settle));
+  c.spec.sets.push_back(keys::motion_wall.set(MovingWall::none));
   finish(c);
   return c;
 }
@@ -125,12 +132,12 @@ PaperCase packing_case(const PaperScale& s, double d, std::uint64_t seed) {
   const long region_batches = (g.count + g.capacity - 1) / g.capacity;
   const double pour =
       (region_batches - 1) * std::sqrt(2.0 * (g.z_top - g.z_bottom)) + std::sqrt(2.0 * g.z_top);
-  c.stages.push_back({"pour", pour, steps(pour) * 0.5 * g.count});
-  c.stages.push_back({"settle", s.settle_time, steps(s.settle_time) * g.count});
+  c.stages.push_back({stage_name(Stage::pour), pour, steps(pour) * 0.5 * g.count});
+  c.stages.push_back({stage_name(Stage::settle), s.settle_time, steps(s.settle_time) * g.count});
   c.spec.label = "packing d=" + text(d) + " seed=" + std::to_string(seed);
   c.spec.sets = common_sets(s, g, seed, s.packing_mu_w);
-  c.spec.sets.push_back(set("settle.max_time", s.settle_time));
-  c.spec.sets.push_back("motion.wall=none");
+  c.spec.sets.push_back(keys::settle_max_time.set(s.settle_time));
+  c.spec.sets.push_back(keys::motion_wall.set(MovingWall::none));
   finish(c);
   return c;
 }
@@ -148,18 +155,19 @@ PaperCase motion_case(const PaperScale& s, const std::string& figure, double mu_
   c.particles = g.count;
   c.packing = packing;
   const double duration = s.travel / velocity;
-  c.stages.push_back({"settle", s.restart_settle, steps(s.restart_settle) * g.count});
-  c.stages.push_back({"motion", duration, steps(duration) * g.count});
-  c.stages.push_back({"relax", s.relax_time, steps(s.relax_time) * g.count});
+  c.stages.push_back(
+      {stage_name(Stage::settle), s.restart_settle, steps(s.restart_settle) * g.count});
+  c.stages.push_back({stage_name(Stage::motion), duration, steps(duration) * g.count});
+  c.stages.push_back({stage_name(Stage::relax), s.relax_time, steps(s.relax_time) * g.count});
   c.spec.label =
       "fig" + figure + " mu_w=" + text(mu_w) + " d=" + text(d) + " seed=" + std::to_string(seed);
   c.spec.sets = common_sets(s, g, seed, mu_w);
-  c.spec.sets.push_back(set("settle.max_time", s.restart_settle));
-  c.spec.sets.push_back("motion.wall=cylinder");
-  c.spec.sets.push_back(set("motion.velocity", velocity));
-  c.spec.sets.push_back(set("motion.duration", duration));
-  c.spec.sets.push_back(set("motion.relax_time", s.relax_time));
-  if (figure == "4") c.spec.sets.push_back(set("output.interval", duration / s.fig4_profiles));
+  c.spec.sets.push_back(keys::settle_max_time.set(s.restart_settle));
+  c.spec.sets.push_back(keys::motion_wall.set(MovingWall::cylinder));
+  c.spec.sets.push_back(keys::motion_velocity.set(velocity));
+  c.spec.sets.push_back(keys::motion_duration.set(duration));
+  c.spec.sets.push_back(keys::relax_time.set(s.relax_time));
+  if (figure == "4") c.spec.sets.push_back(keys::output_interval.set(duration / s.fig4_profiles));
   finish(c);
   return c;
 }
