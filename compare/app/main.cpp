@@ -466,7 +466,7 @@ int guarded(const std::function<int()>& work) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string_view(argv[1]) == "paper")
-    return paper_command(argc - 1, argv + 1, default_dem());
+    return guarded([&] { return paper_command(argc - 1, argv + 1, default_dem()); });
   CLI::App app{
       "Siloscope compare: DEM silo columns against Janssen-type continuum theory.\n"
       "Runs (or finds in its cache) one DEM case per (mu_w, d, seed), averages the seeds, fits\n"

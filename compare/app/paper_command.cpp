@@ -53,36 +53,28 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
     std::fprintf(stderr, "compare: error: %s (see compare paper --help)\n", e.what());
     return 1;
   }
-  try {
-    if (format != "markdown" && format != "json")
-      throw std::invalid_argument("--format '" + format + "': use markdown or json");
-    const PaperPlan plan = plan_paper(paper_scale(scale_name), figure, seeds, first_seed);
-    if (dry_run) {
-      std::cout << format_plan(plan, format);
-      return 0;
-    }
-    const auto start = std::chrono::steady_clock::now();
-    const fs::path dir = results;
-    fs::create_directories(dir);
-    const CaseCache cache(cache_dir.empty() ? dir / "cases" : fs::path(cache_dir), dem, {});
-    RunnerOptions runner;
-    runner.parallel = jobs;
-    runner.progress = progress_wanted();
-    LocalExecutor executor(1);
-    const PaperRun run = run_paper(cache, plan, executor, runner, cached_only);
-    std::fprintf(stderr, "compare: %zu DEM cases: %zu run now, the rest from the cache %s\n",
-                 plan.cases.size(), run.started, cache.cache_dir().c_str());
-    std::cout << write_paper_results(run, dir, gnuplot, figure == "all" || figure == "claims");
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "compare: wrote %s in %.1f s\n", dir.c_str(), wall);
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "compare: %s\n", e.what());
-    return 128 + e.signal;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "compare: error: %s\n", e.what());
-    return 1;
+  if (format != "markdown" && format != "json")
+    throw std::invalid_argument("--format '" + format + "': use markdown or json");
+  const PaperPlan plan = plan_paper(paper_scale(scale_name), figure, seeds, first_seed);
+  if (dry_run) {
+    std::cout << format_plan(plan, format);
+    return 0;
   }
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path dir = results;
+  fs::create_directories(dir);
+  const CaseCache cache(cache_dir.empty() ? dir / "cases" : fs::path(cache_dir), dem, {});
+  RunnerOptions runner;
+  runner.parallel = jobs;
+  runner.progress = progress_wanted();
+  LocalExecutor executor(1);
+  const PaperRun run = run_paper(cache, plan, executor, runner, cached_only);
+  std::fprintf(stderr, "compare: %zu DEM cases: %zu run now, the rest from the cache %s\n",
+               plan.cases.size(), run.started, cache.cache_dir().c_str());
+  std::cout << write_paper_results(run, dir, gnuplot, figure == "all" || figure == "claims");
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "compare: wrote %s in %.1f s\n", dir.c_str(), wall);
   return 0;
 }
 

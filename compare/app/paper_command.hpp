@@ -4,5 +4,6 @@
 #include <string>
 
 namespace siloscope::compare {
+// Errors other than a bad command line are thrown; main's guarded() turns them into one line.
 int paper_command(int argc, char** argv, const std::string& default_dem);
-}
+}  // namespace siloscope::compare

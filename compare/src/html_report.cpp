@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "number_text.hpp"
 #include "siloscope/compare/plots.hpp"
 #include "siloscope/dem/version.hpp"
 
@@ -15,18 +16,9 @@ namespace siloscope::compare {
 namespace fs = std::filesystem;
 namespace {
 
-std::string g3(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", v);
-  return buffer;
-}
+std::string g3(double v) { return number_text(v, 3, "n/a"); }
 
-std::string percent(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g %%", 100 * v);
-  return buffer;
-}
+std::string percent(double v) { return number_text(100 * v, 3, nullptr) + " %"; }
 
 std::string shell_quote(const std::string& word) {
   if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "number_text.hpp"
 #include "siloscope/compare/analysis.hpp"
 #include "siloscope/compare/ensemble.hpp"
 #include "siloscope/compare/job_runner.hpp"
@@ -24,18 +25,9 @@ namespace {
 const std::string kSettle(dem::to_string(dem::Stage::settle));
 const std::string kMotion(dem::to_string(dem::Stage::motion));
 
-std::string g(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
+std::string g(double v) { return number_text(v, 6, "NaN"); }
 
-std::string f3(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.3f", v);
-  return buffer;
-}
+std::string f3(double v) { return fixed_text(v, 3); }
 
 void write_text(const fs::path& path, const std::string& text) {
   const fs::path temporary = path.string() + ".tmp";

@@ -8,23 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "number_text.hpp"
 #include "siloscope/dem/scenario.hpp"
 #include "siloscope/dem/stage.hpp"
 
 namespace siloscope::compare {
 namespace {
-
-std::string text(double value) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, r.ptr);
-}
-
-std::string fixed(double value, int digits) {
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
 
 namespace keys = dem::scenario_keys;
 using dem::MovingWall;
@@ -42,8 +31,9 @@ Geometry geometry_of(const PaperScale& s, double d) {
   Geometry g{};
   g.radius = s.radius / d;
   if (g.radius < 1.5)
-    throw std::invalid_argument("--scale " + s.name + ": d = " + text(d) + " gives R/d = " +
-                                text(g.radius) + ", below 1.5; use a larger silo");
+    throw std::invalid_argument("--scale " + s.name + ": d = " + shortest_text(d) +
+                                " gives R/d = " + shortest_text(g.radius) +
+                                ", below 1.5; use a larger silo");
   g.fill_height = s.fill_diameters * 2.0 * s.radius / d;
   g.count = paper_particle_count(s, d);
   g.z_top = s.drop_height / d;
@@ -52,14 +42,15 @@ Geometry geometry_of(const PaperScale& s, double d) {
   const double column = g.count * bead_volume / (0.6 * M_PI * g.radius * g.radius);
   g.z_bottom = 1.15 * column + 2.0;
   if (g.z_top < g.z_bottom + 1.0)
-    throw std::invalid_argument("--scale " + s.name + ": the drop height " + text(s.drop_height) +
-                                " is below the column of d = " + text(d) + "; raise it");
+    throw std::invalid_argument("--scale " + s.name + ": the drop height " +
+                                shortest_text(s.drop_height) +
+                                " is below the column of d = " + shortest_text(d) + "; raise it");
   const double inner = g.radius - 0.5;
   g.capacity = static_cast<long>(s.pour_fraction * M_PI * inner * inner * (g.z_top - g.z_bottom) /
                                  bead_volume);
   if (g.capacity < 1)
     throw std::invalid_argument("--scale " + s.name +
-                                ": the insertion region holds no bead of d = " + text(d));
+                                ": the insertion region holds no bead of d = " + shortest_text(d));
   return g;
 }
 
@@ -83,6 +74,23 @@ void finish(PaperCase& c) {
 
 double steps(double tau) { return std::ceil(tau / kDtTau); }
 
+// What every case of a figure (or the shared packing) carries before its stages are costed.
+PaperCase start_case(const Geometry& g, const std::string& figure, double mu_w, double d,
+                     std::uint64_t seed) {
+  PaperCase c;
+  c.figure = figure;
+  c.mu_w = mu_w;
+  c.diameter = d;
+  c.seed = seed;
+  c.particles = g.count;
+  return c;
+}
+
+std::string figure_label(const std::string& figure, double mu_w, double d, std::uint64_t seed) {
+  return "fig" + figure + " mu_w=" + shortest_text(mu_w) + " d=" + shortest_text(d) +
+         " seed=" + std::to_string(seed);
+}
+
 // Batch filling (pour.settle_batches): dem gives each batch two falls from the top of the
 // insertion region plus settle.max_time, and moves on earlier only once the batch is clear of
 // the region and the kinetic energy is below the threshold. Measured on the reduced scale, the
@@ -91,12 +99,7 @@ double steps(double tau) { return std::ceil(tau / kDtTau); }
 PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w, double d,
                      std::uint64_t seed) {
   const Geometry g = geometry_of(s, d);
-  PaperCase c;
-  c.figure = figure;
-  c.mu_w = mu_w;
-  c.diameter = d;
-  c.seed = seed;
-  c.particles = g.count;
+  PaperCase c = start_case(g, figure, mu_w, d, seed);
   long batch = static_cast<long>(std::ceil(double(g.count) / s.batches));
   batch = std::max(1L, std::min(batch, static_cast<long>(0.95 * g.capacity)));
   const long n_batches = (g.count + batch - 1) / batch;
@@ -107,8 +110,7 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
     pour_steps += steps(per_batch) * static_cast<double>(std::min(g.count, k * batch));
   c.stages.push_back({stage_name(Stage::pour), per_batch * n_batches, pour_steps});
   c.stages.push_back({stage_name(Stage::settle), s.batch_settle, steps(s.batch_settle) * g.count});
-  c.spec.label =
-      "fig" + figure + " mu_w=" + text(mu_w) + " d=" + text(d) + " seed=" + std::to_string(seed);
+  c.spec.label = figure_label(figure, mu_w, d, seed);
   c.spec.sets = common_sets(s, g, seed, mu_w);
   c.spec.sets.push_back(keys::pour_settle_batches.set(true));
   c.spec.sets.push_back(keys::pour_batch_size.set(static_cast<std::int64_t>(batch)));
@@ -123,18 +125,13 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
 // about linearly, so the pour costs about half its steps times N. Then settle.max_time at most.
 PaperCase packing_case(const PaperScale& s, double d, std::uint64_t seed) {
   const Geometry g = geometry_of(s, d);
-  PaperCase c;
-  c.figure = "packing";
-  c.mu_w = s.packing_mu_w;
-  c.diameter = d;
-  c.seed = seed;
-  c.particles = g.count;
+  PaperCase c = start_case(g, "packing", s.packing_mu_w, d, seed);
   const long region_batches = (g.count + g.capacity - 1) / g.capacity;
   const double pour =
       (region_batches - 1) * std::sqrt(2.0 * (g.z_top - g.z_bottom)) + std::sqrt(2.0 * g.z_top);
   c.stages.push_back({stage_name(Stage::pour), pour, steps(pour) * 0.5 * g.count});
   c.stages.push_back({stage_name(Stage::settle), s.settle_time, steps(s.settle_time) * g.count});
-  c.spec.label = "packing d=" + text(d) + " seed=" + std::to_string(seed);
+  c.spec.label = "packing d=" + shortest_text(d) + " seed=" + std::to_string(seed);
   c.spec.sets = common_sets(s, g, seed, s.packing_mu_w);
   c.spec.sets.push_back(keys::settle_max_time.set(s.settle_time));
   c.spec.sets.push_back(keys::motion_wall.set(MovingWall::none));
@@ -147,20 +144,14 @@ PaperCase packing_case(const PaperScale& s, double d, std::uint64_t seed) {
 PaperCase motion_case(const PaperScale& s, const std::string& figure, double mu_w, double d,
                       std::uint64_t seed, double velocity, std::size_t packing) {
   const Geometry g = geometry_of(s, d);
-  PaperCase c;
-  c.figure = figure;
-  c.mu_w = mu_w;
-  c.diameter = d;
-  c.seed = seed;
-  c.particles = g.count;
+  PaperCase c = start_case(g, figure, mu_w, d, seed);
   c.packing = packing;
   const double duration = s.travel / velocity;
   c.stages.push_back(
       {stage_name(Stage::settle), s.restart_settle, steps(s.restart_settle) * g.count});
   c.stages.push_back({stage_name(Stage::motion), duration, steps(duration) * g.count});
   c.stages.push_back({stage_name(Stage::relax), s.relax_time, steps(s.relax_time) * g.count});
-  c.spec.label =
-      "fig" + figure + " mu_w=" + text(mu_w) + " d=" + text(d) + " seed=" + std::to_string(seed);
+  c.spec.label = figure_label(figure, mu_w, d, seed);
   c.spec.sets = common_sets(s, g, seed, mu_w);
   c.spec.sets.push_back(keys::settle_max_time.set(s.restart_settle));
   c.spec.sets.push_back(keys::motion_wall.set(MovingWall::cylinder));
@@ -263,9 +254,9 @@ PaperPlan plan_paper(const PaperScale& scale, const std::string& figure, int see
 namespace {
 
 std::string hours(double seconds) {
-  if (seconds < 120) return fixed(seconds, 0) + " s";
-  if (seconds < 7200) return fixed(seconds / 60, 1) + " min";
-  return fixed(seconds / 3600, 2) + " h";
+  if (seconds < 120) return fixed_text(seconds, 0) + " s";
+  if (seconds < 7200) return fixed_text(seconds / 60, 1) + " min";
+  return fixed_text(seconds / 3600, 2) + " h";
 }
 
 std::string json_string(const std::string& s) {
@@ -280,7 +271,8 @@ std::string json_string(const std::string& s) {
 std::string stage_text(const PaperCase& c) {
   std::string out;
   for (const StageEstimate& st : c.stages)
-    out += (out.empty() ? "" : ", ") + st.name + " " + fixed(st.tau, st.tau < 10 ? 1 : 0) + " tau";
+    out += (out.empty() ? "" : ", ") + st.name + " " + fixed_text(st.tau, st.tau < 10 ? 1 : 0) +
+           " tau";
   return out;
 }
 
@@ -291,22 +283,22 @@ std::string format_plan(const PaperPlan& plan, const std::string& format) {
   const double wall = plan.total_cpu_seconds / plan.cores;
   if (format == "json") {
     out << "{\n  \"scale\": " << json_string(plan.scale.name) << ",\n  \"seeds\": " << plan.seeds
-        << ",\n  \"particle_steps_per_core_second\": " << text(kParticleStepsPerCoreSecond)
+        << ",\n  \"particle_steps_per_core_second\": " << shortest_text(kParticleStepsPerCoreSecond)
         << ",\n  \"cases\": [";
     for (std::size_t i = 0; i < plan.cases.size(); ++i) {
       const PaperCase& c = plan.cases[i];
       out << (i ? "," : "") << "\n    {\"figure\": " << json_string(c.figure)
-          << ", \"mu_w\": " << text(c.mu_w) << ", \"d\": " << text(c.diameter)
+          << ", \"mu_w\": " << shortest_text(c.mu_w) << ", \"d\": " << shortest_text(c.diameter)
           << ", \"seed\": " << c.seed << ", \"particles\": " << c.particles << ", \"stages\": [";
       for (std::size_t k = 0; k < c.stages.size(); ++k)
         out << (k ? ", " : "") << "{\"name\": " << json_string(c.stages[k].name)
-            << ", \"tau\": " << text(c.stages[k].tau)
-            << ", \"particle_steps\": " << text(c.stages[k].particle_steps) << "}";
-      out << "], \"estimated_cpu_seconds\": " << text(c.estimated_cpu_seconds) << "}";
+            << ", \"tau\": " << shortest_text(c.stages[k].tau)
+            << ", \"particle_steps\": " << shortest_text(c.stages[k].particle_steps) << "}";
+      out << "], \"estimated_cpu_seconds\": " << shortest_text(c.estimated_cpu_seconds) << "}";
     }
-    out << "\n  ],\n  \"total_cpu_seconds\": " << text(plan.total_cpu_seconds)
-        << ",\n  \"cores\": " << plan.cores << ",\n  \"estimated_wall_seconds\": " << text(wall)
-        << "\n}\n";
+    out << "\n  ],\n  \"total_cpu_seconds\": " << shortest_text(plan.total_cpu_seconds)
+        << ",\n  \"cores\": " << plan.cores
+        << ",\n  \"estimated_wall_seconds\": " << shortest_text(wall) << "\n}\n";
     return out.str();
   }
   if (format != "markdown")
@@ -314,15 +306,15 @@ std::string format_plan(const PaperPlan& plan, const std::string& format) {
   out << "# compare paper --scale " << plan.scale.name << ": " << plan.cases.size()
       << " DEM cases, " << plan.seeds << " seed(s)\n\n"
       << "Scale: " << plan.scale.rationale << ".\n\n"
-      << "CPU time estimated from " << text(kParticleStepsPerCoreSecond)
-      << " particle-steps/s per core (bench/README.md) at dt = " << text(kDtTau)
+      << "CPU time estimated from " << shortest_text(kParticleStepsPerCoreSecond)
+      << " particle-steps/s per core (bench/README.md) at dt = " << shortest_text(kDtTau)
       << " tau of each bead; a settle that reaches its threshold early costs less.\n\n"
       << "| figure | mu_w | d | seed | beads | stages | estimated CPU |\n"
       << "|---|---|---|---|---|---|---|\n";
   for (const PaperCase& c : plan.cases)
-    out << "| " << c.figure << " | " << text(c.mu_w) << " | " << text(c.diameter) << " | " << c.seed
-        << " | " << c.particles << " | " << stage_text(c) << " | " << hours(c.estimated_cpu_seconds)
-        << " |\n";
+    out << "| " << c.figure << " | " << shortest_text(c.mu_w) << " | " << shortest_text(c.diameter)
+        << " | " << c.seed << " | " << c.particles << " | " << stage_text(c) << " | "
+        << hours(c.estimated_cpu_seconds) << " |\n";
   out << "\nTotal: " << hours(plan.total_cpu_seconds) << " of CPU, about " << hours(wall)
       << " of wall time on " << plan.cores << " cores (one dem per core).\n";
   return out.str();

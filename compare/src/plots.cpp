@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "number_text.hpp"
 #include "siloscope/compare/case_cache.hpp"
 #include "siloscope/compare/job_runner.hpp"
 
@@ -17,12 +18,7 @@ namespace siloscope::compare {
 namespace fs = std::filesystem;
 namespace {
 
-std::string g(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.8g", v);
-  return buffer;
-}
+std::string g(double v) { return number_text(v, 8, "NaN"); }
 
 // The files of DIR/plots, and everything written to them in this call (so that unchanged figures
 // are not rendered again).

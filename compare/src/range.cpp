@@ -6,14 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "number_text.hpp"
+
 namespace siloscope::compare {
 namespace {
-
-std::string shortest(double v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
 
 std::string quote(std::string_view option, std::string_view text) {
   return std::string(option) + " '" + std::string(text) + "'";
@@ -53,7 +49,7 @@ std::vector<double> parse_range(std::string_view text, double default_step,
     for (std::size_t i = 1; i < values.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
         if (values[j] == values[i])
-          throw std::invalid_argument(quote(option, text) + ": " + shortest(values[i]) +
+          throw std::invalid_argument(quote(option, text) + ": " + shortest_text(values[i]) +
                                       " is listed twice; give each value once");
     return values;
   }
@@ -67,7 +63,7 @@ std::vector<double> parse_range(std::string_view text, double default_step,
     throw std::invalid_argument(quote(option, text) + ": the step must be > 0");
   if (b < a)
     throw std::invalid_argument(quote(option, text) + ": the range has no points (end " +
-                                shortest(b) + " below start " + shortest(a) +
+                                shortest_text(b) + " below start " + shortest_text(a) +
                                 "); write a..b with a <= b");
   const double span = (b - a) / step;
   // (Compared as a double first: a span of 1e300 steps, or an infinite one, has no long.)

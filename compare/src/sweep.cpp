@@ -7,14 +7,10 @@
 #include <stdexcept>
 #include <toml.hpp>
 
+#include "number_text.hpp"
+
 namespace siloscope::compare {
 namespace {
-
-std::string text(double value) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, r.ptr);
-}
 
 toml::value find_value(const std::string& toml_text, const std::string& table,
                        const std::string& key) {
@@ -88,7 +84,8 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
   if (options.seeds < 1)
     throw std::invalid_argument("--seeds " + std::to_string(options.seeds) + ": need at least 1");
   for (double mu : options.mu_w)
-    if (!(mu >= 0.0)) throw std::invalid_argument("--mu " + text(mu) + ": mu_w must be >= 0");
+    if (!(mu >= 0.0))
+      throw std::invalid_argument("--mu " + shortest_text(mu) + ": mu_w must be >= 0");
 
   namespace keys = dem::scenario_keys;
   std::vector<std::string> common;
@@ -123,24 +120,25 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
   const double packing_mu = options.packing_mu_w.value_or(base.mu_cylinder);
   if (plan.shared_packing)
     plan.packing_note = "all mu_w start from one poured packing per (d, seed), poured at mu_w = " +
-                        text(packing_mu);
+                        shortest_text(packing_mu);
 
   const dem::ContactParameters& contact = base.contact;
 
   // The keys fixed by the bead size and seed, shared by a packing and the cases poured from it.
   auto geometry = [&](double d, std::uint64_t seed) {
     std::vector<std::string> sets = common;
-    if (!(d > 0.0)) throw std::invalid_argument("--d " + text(d) + ": a diameter must be > 0");
+    if (!(d > 0.0))
+      throw std::invalid_argument("--d " + shortest_text(d) + ": a diameter must be > 0");
     const double radius = plan.radius_fixed / d;
     if (radius < 1.5)
-      throw std::invalid_argument("--d " + text(d) + ": R/d = " + text(radius) +
-                                  " is below 1.5 (R = " + text(plan.radius_fixed) +
+      throw std::invalid_argument("--d " + shortest_text(d) + ": R/d = " + shortest_text(radius) +
+                                  " is below 1.5 (R = " + shortest_text(plan.radius_fixed) +
                                   "); raise --radius or use smaller beads");
     const double count = std::round(plan.count_fixed / (d * d * d));
     if (count < 10)
-      throw std::invalid_argument("--d " + text(d) + ": only " + text(count) +
-                                  " beads at fixed fill (--count " + text(plan.count_fixed) +
-                                  " for d = 1); raise --count");
+      throw std::invalid_argument("--d " + shortest_text(d) + ": only " + shortest_text(count) +
+                                  " beads at fixed fill (--count " +
+                                  shortest_text(plan.count_fixed) + " for d = 1); raise --count");
     sets.push_back(keys::silo_radius.set(radius));
     sets.push_back(keys::particle_count.set(static_cast<std::int64_t>(count)));
     sets.push_back(keys::seed.set(seed));
@@ -153,7 +151,7 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
     return sets;
   };
   auto seed_label = [](double d, std::uint64_t seed) {
-    return "d=" + text(d) + " seed=" + std::to_string(seed);
+    return "d=" + shortest_text(d) + " seed=" + std::to_string(seed);
   };
 
   for (double d : options.diameters) {
@@ -171,7 +169,7 @@ SweepPlan plan_sweep(const CaseCache& cache, const SweepOptions& options) {
       CasePoint point{mu, d, {}};
       for (int s = 0; s < options.seeds; ++s) {
         const std::uint64_t seed = options.first_seed + static_cast<std::uint64_t>(s);
-        CaseSpec spec{"mu_w=" + text(mu) + " " + seed_label(d, seed), geometry(d, seed)};
+        CaseSpec spec{"mu_w=" + shortest_text(mu) + " " + seed_label(d, seed), geometry(d, seed)};
         spec.sets.push_back(keys::mu_cylinder.set(mu));
         if (options.wall_velocity)
           spec.sets.push_back(keys::motion_velocity.set(*options.wall_velocity));
