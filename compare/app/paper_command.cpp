@@ -8,6 +8,7 @@
 #include <iostream>
 #include <thread>
 
+#include "siloscope/compare/html_report.hpp"
 #include "siloscope/compare/paper_plan.hpp"
 #include "siloscope/compare/paper_run.hpp"
 
@@ -26,7 +27,7 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   int seeds = 5;
   std::uint64_t first_seed = 1;
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
-  bool dry_run = false, cached_only = false;
+  bool dry_run = false, cached_only = false, report = false, force = false;
   app.add_option("--figure", figure, "2, 3, 4, 5, claims or all")->capture_default_str();
   app.add_option("--scale", scale_name, "paper (the paper's set-up) or reduced (about an hour)")
       ->capture_default_str();
@@ -40,6 +41,9 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   app.add_option("--format", format, "markdown or json")->capture_default_str();
   app.add_option("--results", results, "results directory: figN/, claims.md")
       ->capture_default_str();
+  app.add_flag("--report", report,
+               "also write RESULTS/report.html: the claims and Fig. 5's profiles on one page");
+  app.add_flag("--force", force, "overwrite an existing RESULTS/report.html");
   app.add_option("--cache", cache_dir, "DEM case cache (default: RESULTS/cases); may be shared");
   app.add_option("--jobs,-j", jobs, "dem processes at once")
       ->capture_default_str()
@@ -63,6 +67,8 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
     }
     const auto start = std::chrono::steady_clock::now();
     const fs::path dir = results;
+    const fs::path report_path = dir / "report.html";
+    if (report) check_report_path(report_path, force);  // before any case runs
     fs::create_directories(dir);
     const CaseCache cache(cache_dir.empty() ? dir / "cases" : fs::path(cache_dir), dem, {});
     RunnerOptions runner;
@@ -72,7 +78,16 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
     const PaperRun run = run_paper(cache, plan, executor, runner, cached_only);
     std::fprintf(stderr, "compare: %zu DEM cases: %zu run now, the rest from the cache %s\n",
                  plan.cases.size(), run.started, cache.cache_dir().c_str());
-    std::cout << write_paper_results(run, dir, gnuplot, figure == "all" || figure == "claims");
+    PaperReport page;
+    std::cout << write_paper_results(run, dir, gnuplot, figure == "all" || figure == "claims",
+                                     &page);
+    if (report) {
+      Provenance made = this_build(argc, argv);  // argv[0] is "paper"
+      made.command_line = "compare " + made.command_line;
+      write_html_report(report_path, page.fig5, page.fig5_context, made, force,
+                        claim_rows(page.claims));
+      std::fprintf(stderr, "compare: wrote %s\n", report_path.c_str());
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "compare: wrote %s in %.1f s\n", dir.c_str(), wall);

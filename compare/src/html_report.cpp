@@ -143,6 +143,23 @@ constexpr const char* kScript = R"(<script>
 </script>
 )";
 
+// The claims' section: one row per claim, every cell escaped.
+std::string claims_html(const std::vector<ClaimRow>& claims) {
+  std::ostringstream out;
+  out << "<h2 id=\"claims\">The paper's claims</h2>\n<table class=\"claims\">\n"
+      << "<caption>Each claim, what was measured (mean ± standard error over seeds [95 % "
+      << "interval]) and the verdict</caption>\n<thead><tr><th>#</th><th>claim</th><th>numbers</th>"
+      << "<th>verdict</th><th>why</th></tr></thead>\n<tbody>\n";
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    const ClaimRow& c = claims[i];
+    out << "<tr><td class=\"num\">" << i + 1 << "</td><td>" << xml_escape(c.claim) << "</td><td>"
+        << xml_escape(c.numbers) << "</td><td><b>" << xml_escape(c.verdict) << "</b></td><td>"
+        << xml_escape(c.why) << "</td></tr>\n";
+  }
+  out << "</tbody>\n</table>\n";
+  return out.str();
+}
+
 }  // namespace
 
 Provenance this_build(int argc, const char* const* argv) {
@@ -252,7 +269,7 @@ Chart profile_chart(const PointResult& point, std::size_t index) {
 }
 
 std::string html_report(const std::vector<PointResult>& rows, const ReportContext& context,
-                        const Provenance& provenance) {
+                        const Provenance& provenance, const std::vector<ClaimRow>& claims) {
   const std::size_t seeds = rows.empty() ? 0 : rows.front().analysis.ensemble.seeds;
   const std::vector<std::string> lines = context_lines(rows, context);
   std::ostringstream out;
@@ -268,6 +285,13 @@ std::string html_report(const std::vector<PointResult>& rows, const ReportContex
       << "<dt>Siloscope</dt><dd>" << xml_escape(provenance.version) << "</dd>\n"
       << "<dt>DEM results revision</dt><dd>" << provenance.results_revision << "</dd>\n"
       << "<dt>compiler</dt><dd>" << xml_escape(provenance.compiler) << "</dd>\n</dl>\n";
+
+  if (!claims.empty()) out << claims_html(claims);
+  if (rows.empty() && !claims.empty()) {
+    out << "<p>No stress profile ran, so the page has no profile table or figures.</p>\n"
+        << kScript << "</body>\n</html>\n";
+    return out.str();
+  }
 
   out << "<h2 id=\"verdict-rule\">How the verdict is decided</h2>\n"
       << verdict_rule_in_words(context, seeds);
@@ -311,9 +335,10 @@ void check_report_path(const fs::path& path, bool overwrite) {
 }
 
 void write_html_report(const fs::path& path, const std::vector<PointResult>& rows,
-                       const ReportContext& context, const Provenance& provenance, bool overwrite) {
+                       const ReportContext& context, const Provenance& provenance, bool overwrite,
+                       const std::vector<ClaimRow>& claims) {
   check_report_path(path, overwrite);
-  const std::string page = html_report(rows, context, provenance);
+  const std::string page = html_report(rows, context, provenance, claims);
   const fs::path temporary = path.string() + ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary);

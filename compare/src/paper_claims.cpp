@@ -268,4 +268,10 @@ std::string format_claims(const std::vector<ClaimResult>& claims, const std::str
   return out.str();
 }
 
+std::vector<ClaimRow> claim_rows(const std::vector<ClaimResult>& claims) {
+  std::vector<ClaimRow> rows;
+  for (const ClaimResult& c : claims) rows.push_back({c.claim, c.numbers, c.verdict, c.why});
+  return rows;
+}
+
 }  // namespace siloscope::compare

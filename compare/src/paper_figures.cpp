@@ -401,7 +401,7 @@ std::string time_series_figure(const PaperRun& run, const fs::path& dir,
 }  // namespace
 
 std::string write_paper_results(const PaperRun& run, const fs::path& results,
-                                const std::string& gnuplot, bool claims) {
+                                const std::string& gnuplot, bool claims, PaperReport* report) {
   std::ostringstream out;
   std::string notes;
   auto wants = [&](const char* f) {
@@ -432,6 +432,10 @@ std::string write_paper_results(const PaperRun& run, const fs::path& results,
           << format_table(relaxed, context, Format::markdown) << "\n";
       after = profile_points(relaxed);
       before = profile_points(poured);
+      if (report) {
+        report->fig5 = relaxed;
+        report->fig5_context = context;
+      }
       // Coulomb shares per seed: end of the motion minus end of the settle, averaged over mu_w.
       std::map<std::uint64_t, std::vector<double>> wall, pair, wall0, pair0;
       for (const Point& p : points)
@@ -484,6 +488,7 @@ std::string write_paper_results(const PaperRun& run, const fs::path& results,
     const std::string text = format_claims(list, header);
     write_text(results / "claims.md", text);
     out << text;
+    if (report) report->claims = list;
   }
   if (!notes.empty()) std::fprintf(stderr, "compare: %s", notes.c_str());
   return out.str();

@@ -1,7 +1,7 @@
 // The HTML report's writer: escaping, one figure per point with its axis labels, the table and
-// the verdict rule on the page, the write through a temporary name and the refusal to overwrite;
-// the SVG charts' ticks and range checks. (tests/compare/report_render_test.py opens the page in
-// a browser.)
+// the verdict rule on the page, compare paper's claims table, the write through a temporary name
+// and the refusal to overwrite; the SVG charts' ticks and range checks.
+// (tests/compare/report_render_test.py opens the page in a browser.)
 #include "siloscope/compare/html_report.hpp"
 
 #include <gtest/gtest.h>
@@ -201,6 +201,78 @@ TEST(HtmlReport, CompareRefusesAnExistingReportBeforeAnyWork) {
   const sc::CommandOutput third = sc::capture(forced);
   EXPECT_EQ(third.exit_code, 0) << third.err;
   EXPECT_TRUE(fs::exists(dir / "results" / "table.md"));
+  fs::remove_all(dir);
+}
+
+TEST(HtmlReport, ShowsTheClaimsEscapedInATable) {
+  const std::vector<sc::ClaimRow> claims{
+      {"larger <beads> give a larger M_app", "0.61 +- 0.02 & 0.55", "holds", "d=4 > d=1"},
+      {"mu_w \"high\" fits Janssen", "mu_w 0.6: breaks down", "contradicted", "a < b"}};
+  const std::string page =
+      sc::html_report(rows(1), sc::ReportContext{}, provenance("compare paper"), claims);
+  const std::size_t section = page.find("<h2 id=\"claims\">The paper's claims</h2>");
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t table = page.find("<table class=\"claims\">", section);
+  const std::size_t end = page.find("</table>", table);
+  ASSERT_NE(table, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const std::string cells = page.substr(table, end - table);
+  EXPECT_EQ(count(cells, "<tr><td"), 2u);
+  for (const char* text :
+       {"larger &lt;beads&gt; give a larger M_app", "0.61 +- 0.02 &amp; 0.55", "<b>holds</b>",
+        "mu_w &quot;high&quot; fits Janssen", "<b>contradicted</b>", "a &lt; b"})
+    EXPECT_NE(cells.find(text), std::string::npos) << text;
+  EXPECT_EQ(page.find("<beads>"), std::string::npos);
+  EXPECT_LT(section, page.find("id=\"points\"")) << "the point profiles are still on the page";
+  EXPECT_EQ(count(page, "<svg "), 1u);
+  // Without claims the section is absent; with claims and no rows the profile sections are.
+  EXPECT_EQ(sc::html_report(rows(1), sc::ReportContext{}, provenance("x")).find("id=\"claims\""),
+            std::string::npos);
+  const std::string only = sc::html_report({}, sc::ReportContext{}, provenance("x"), claims);
+  EXPECT_NE(only.find("<b>contradicted</b>"), std::string::npos);
+  EXPECT_EQ(only.find("id=\"points\""), std::string::npos);
+}
+
+TEST(HtmlReport, ComparePaperWritesTheClaimsWithoutAnyDemRun) {
+  const fs::path dir = sc::testing::scratch_dir("paper-report");
+  const fs::path log = dir / "dem.log";
+  const std::vector<std::string> args{sc::testing::compare_executable(),
+                                      "paper",
+                                      "--figure",
+                                      "claims",
+                                      "--scale",
+                                      "reduced",
+                                      "--seeds",
+                                      "2",
+                                      "--cached-only",
+                                      "--results",
+                                      (dir / "results").string(),
+                                      "--cache",
+                                      (dir / "empty-cache").string(),
+                                      "--dem",
+                                      sc::testing::write_fake_dem(dir, log).string(),
+                                      "--gnuplot",
+                                      "false",
+                                      "--report"};
+  const sc::CommandOutput first = sc::capture(args);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_FALSE(fs::exists(log)) << "ran dem with --cached-only";
+  const std::string page = read(dir / "results" / "report.html");
+  const std::size_t section = page.find("<h2 id=\"claims\">The paper's claims</h2>");
+  ASSERT_NE(section, std::string::npos) << page.substr(0, 2000);
+  EXPECT_EQ(count(page, "<tr><td class=\"num\">"), 6u);
+  EXPECT_NE(page.find("no Fig. 5 point ran"), std::string::npos);
+  EXPECT_NE(page.find("compare paper --figure claims"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "results" / "report.html.tmp"));
+  fs::remove(dir / "results" / "claims.md");
+  const sc::CommandOutput again = sc::capture(args);
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("exists; pass --force to overwrite it"), std::string::npos) << again.err;
+  EXPECT_FALSE(fs::exists(dir / "results" / "claims.md")) << "wrote the claims before refusing";
+  std::vector<std::string> forced = args;
+  forced.push_back("--force");
+  EXPECT_EQ(sc::capture(forced).exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir / "results" / "claims.md"));
   fs::remove_all(dir);
 }
 

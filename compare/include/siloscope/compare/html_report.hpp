@@ -26,8 +26,18 @@ Provenance this_build(int argc, const char* const* argv);
 // residuals of both fits in units of the fit weights (relative without them). Fixed length unit.
 Chart profile_chart(const PointResult& point, std::size_t index);
 
+// One judged claim as the page shows it: plain text, escaped on the page.
+struct ClaimRow {
+  std::string claim;    // the claim in a sentence
+  std::string numbers;  // what was measured, with error bars
+  std::string verdict;  // e.g. holds, contradicted, undecided
+  std::string why;      // what the verdict rests on
+};
+
+// With claims, the page opens (after its provenance) with a section "The paper's claims" holding
+// them as a table; without rows, it has no table or profile sections.
 std::string html_report(const std::vector<PointResult>& rows, const ReportContext& context,
-                        const Provenance& provenance);
+                        const Provenance& provenance, const std::vector<ClaimRow>& claims = {});
 
 // Throws std::runtime_error naming --force when path exists and overwrite is false, or naming
 // the path when it is a directory: checked before a sweep starts, and again when writing.
@@ -35,6 +45,7 @@ void check_report_path(const std::filesystem::path& path, bool overwrite);
 
 // Writes the page to a temporary name beside path, then renames it into place.
 void write_html_report(const std::filesystem::path& path, const std::vector<PointResult>& rows,
-                       const ReportContext& context, const Provenance& provenance, bool overwrite);
+                       const ReportContext& context, const Provenance& provenance, bool overwrite,
+                       const std::vector<ClaimRow>& claims = {});
 
 }  // namespace siloscope::compare

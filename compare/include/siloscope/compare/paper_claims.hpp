@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "siloscope/compare/html_report.hpp"
 #include "siloscope/compare/statistics.hpp"
 
 namespace siloscope::compare {
@@ -76,5 +77,7 @@ ClaimResult judge_coulomb_shares(const SeedMean& wall_gain, const SeedMean& pair
 
 // The claims table (markdown), with the rule stated above it.
 std::string format_claims(const std::vector<ClaimResult>& claims, const std::string& header);
+// The same claims as the HTML report's rows.
+std::vector<ClaimRow> claim_rows(const std::vector<ClaimResult>& claims);
 
 }  // namespace siloscope::compare

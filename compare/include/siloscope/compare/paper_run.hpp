@@ -9,7 +9,9 @@
 
 #include "siloscope/compare/case_cache.hpp"
 #include "siloscope/compare/executor.hpp"
+#include "siloscope/compare/paper_claims.hpp"
 #include "siloscope/compare/paper_plan.hpp"
+#include "siloscope/compare/report.hpp"
 
 namespace siloscope::compare {
 
@@ -25,9 +27,19 @@ struct PaperRun {
 PaperRun run_paper(const CaseCache& cache, const PaperPlan& plan, Executor& executor,
                    const RunnerOptions& runner, bool cached_only = false);
 
+// What the HTML report shows of a paper run: the claims (when judged) and Fig. 5's rows after
+// the wall motion (when Fig. 5 ran), with their context.
+struct PaperReport {
+  std::vector<ClaimResult> claims;
+  std::vector<PointResult> fig5;
+  ReportContext fig5_context;
+};
+
 // The figures of the plan into results/figN/ (table.md, data files, gnuplot scripts, PNGs when
-// gnuplot runs) and, for the claims, results/claims.md. Returns the markdown printed to stdout.
+// gnuplot runs) and, for the claims, results/claims.md. Returns the markdown printed to stdout;
+// fills *report when given.
 std::string write_paper_results(const PaperRun& run, const std::filesystem::path& results,
-                                const std::string& gnuplot, bool claims);
+                                const std::string& gnuplot, bool claims,
+                                PaperReport* report = nullptr);
 
 }  // namespace siloscope::compare
