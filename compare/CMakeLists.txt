@@ -39,7 +39,7 @@ add_library(siloscope_compare
 add_library(Siloscope::compare ALIAS siloscope_compare)
 target_include_directories(siloscope_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(siloscope_compare PUBLIC cxx_std_20)
-target_link_libraries(siloscope_compare PUBLIC Siloscope::compare_core Siloscope::continuum Siloscope::run_file Siloscope::dem
+target_link_libraries(siloscope_compare PUBLIC Siloscope::compare_core Siloscope::continuum Siloscope::run_file
                       Siloscope::dem_scenario
                       PRIVATE GSL::gsl toml11::toml11 xxHash::xxhash)
 
