@@ -17,13 +17,14 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.6, d = 2, R/d = 2.5: breaks down (RMS deviation 37.0%, one seed)'
-set yrange [0:50.388639]
-set xrange [0:66.838586]
+set title 'mu_w = 0.6, d = 2, R/d = 2.5: breaks down (RMS deviation 38.9% [35.4, 42.2])'
+set yrange [0:52.377217]
+set xrange [0:66.894674]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.838586, graph 0 to 64.838586, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_02_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
+set arrow 2 from 64.894674, graph 0 to 64.894674, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_02_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
+  'case_02_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_02_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_02_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_02_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -36,7 +37,7 @@ set size 1,0.34
 set origin 0,0
 set title ''
 set xlabel 'depth h below the free surface (d)'
-set ylabel '(DEM - fit) / DEM'
+set ylabel '(DEM - fit) / fit weight'
 set key outside top center horizontal
 plot 'case_02_resid.dat' u 1:2 w lp ls 2 pt 7 ps 0.6 t 'Janssen', 'case_02_resid.dat' u 1:3 w lp ls 3 pt 5 ps 0.6 t 'Vanel-Clement', 0 w l ls 7 notitle
 unset multiplot

@@ -16,7 +16,7 @@ set ylabel 'apparent mass M_app (m)'
 set key top left font ',8'
 plot x w l ls 7 t 'hydrostatic M_app = M_fill', \
   'mapp_00.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 0.5 lc 1 t 'mu_w 0.2, d 2', 'mapp_00.dat' index 1 u 1:2 w l lw 1.5 lc 1 notitle, 'mapp_00.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 1 notitle, \
-  'mapp_01.dat' index 0 u 1:2 w p pt 7 ps 0.5 lc 2 t 'mu_w 0.4, d 2', 'mapp_01.dat' index 1 u 1:2 w l lw 1.5 lc 2 notitle, 'mapp_01.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 2 notitle, \
-  'mapp_02.dat' index 0 u 1:2 w p pt 7 ps 0.5 lc 3 t 'mu_w 0.6, d 2', 'mapp_02.dat' index 1 u 1:2 w l lw 1.5 lc 3 notitle, 'mapp_02.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 3 notitle, \
-  'mapp_03.dat' index 0 u 1:2 w p pt 7 ps 0.5 lc 4 t 'mu_w 0.8, d 2', 'mapp_03.dat' index 1 u 1:2 w l lw 1.5 lc 4 notitle, 'mapp_03.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 4 notitle, \
-  'mapp_04.dat' index 0 u 1:2 w p pt 7 ps 0.5 lc 5 t 'mu_w 1, d 2', 'mapp_04.dat' index 1 u 1:2 w l lw 1.5 lc 5 notitle, 'mapp_04.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 5 notitle
+  'mapp_01.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 0.5 lc 2 t 'mu_w 0.4, d 2', 'mapp_01.dat' index 1 u 1:2 w l lw 1.5 lc 2 notitle, 'mapp_01.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 2 notitle, \
+  'mapp_02.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 0.5 lc 3 t 'mu_w 0.6, d 2', 'mapp_02.dat' index 1 u 1:2 w l lw 1.5 lc 3 notitle, 'mapp_02.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 3 notitle, \
+  'mapp_03.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 0.5 lc 4 t 'mu_w 0.8, d 2', 'mapp_03.dat' index 1 u 1:2 w l lw 1.5 lc 4 notitle, 'mapp_03.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 4 notitle, \
+  'mapp_04.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 0.5 lc 5 t 'mu_w 1, d 2', 'mapp_04.dat' index 1 u 1:2 w l lw 1.5 lc 5 notitle, 'mapp_04.dat' index 2 u 1:2:3 w yerrorbars pt 9 ps 1.5 lc 5 notitle

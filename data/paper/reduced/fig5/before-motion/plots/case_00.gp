@@ -17,14 +17,13 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.2, d = 2, R/d = 2.5: undecided (RMS deviation 7.0% [0.0, 11.6])'
-set yrange [0:66.594323]
-set xrange [0:66.641477]
+set title 'mu_w = 0.2, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 8.5% [5.4, 10.4])'
+set yrange [0:66.185492]
+set xrange [0:66.830504]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.641477, graph 0 to 64.641477, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 2 seeds', \
-  'case_00_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
+set arrow 2 from 64.830504, graph 0 to 64.830504, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_00_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
   'case_00_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_00_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \

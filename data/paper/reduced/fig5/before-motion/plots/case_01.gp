@@ -17,13 +17,13 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.4, d = 2, R/d = 2.5: undecided (RMS deviation 7.0%, one seed)'
-set yrange [0:64.258063]
-set xrange [0:66.768011]
+set title 'mu_w = 0.4, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 9.6% [6.6, 11.6])'
+set yrange [0:64.985941]
+set xrange [0:66.830207]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.768011, graph 0 to 64.768011, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_01_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
+set arrow 2 from 64.830207, graph 0 to 64.830207, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_01_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_01_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
   'case_01_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_01_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -37,7 +37,7 @@ set size 1,0.34
 set origin 0,0
 set title ''
 set xlabel 'depth h below the free surface (d)'
-set ylabel '(DEM - fit) / DEM'
+set ylabel '(DEM - fit) / fit weight'
 set key outside top center horizontal
 plot 'case_01_resid.dat' u 1:2 w lp ls 2 pt 7 ps 0.6 t 'Janssen', 'case_01_resid.dat' u 1:3 w lp ls 3 pt 5 ps 0.6 t 'Vanel-Clement', 0 w l ls 7 notitle
 unset multiplot

@@ -14,14 +14,13 @@ set multiplot layout 2,3
 set xlabel 'depth h (d)'
 set ylabel 'sigma_zz (m g/d^2)'
 set key top left font ',8'
-set title 'mu_w = 0.2, d = 2, R/d = 2.5: undecided (RMS deviation 7.0% [0.0, 11.6])'
-set yrange [0:66.594323]
-set xrange [0:66.641477]
+set title 'mu_w = 0.2, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 8.5% [5.4, 10.4])'
+set yrange [0:66.185492]
+set xrange [0:66.830504]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.641477, graph 0 to 64.641477, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 2 seeds', \
-  'case_00_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
+set arrow 2 from 64.830504, graph 0 to 64.830504, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_00_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
   'case_00_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_00_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -31,13 +30,13 @@ plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error 
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 0.4, d = 2, R/d = 2.5: undecided (RMS deviation 7.0%, one seed)'
-set yrange [0:64.258063]
-set xrange [0:66.768011]
+set title 'mu_w = 0.4, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 9.6% [6.6, 11.6])'
+set yrange [0:64.985941]
+set xrange [0:66.830207]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.768011, graph 0 to 64.768011, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_01_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
+set arrow 2 from 64.830207, graph 0 to 64.830207, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_01_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_01_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
   'case_01_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_01_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -47,13 +46,13 @@ plot 'case_01_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 0.6, d = 2, R/d = 2.5: undecided (RMS deviation 7.0%, one seed)'
-set yrange [0:64.275463]
-set xrange [0:66.767707]
+set title 'mu_w = 0.6, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 9.6% [6.6, 11.6])'
+set yrange [0:64.989395]
+set xrange [0:66.830796]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.767707, graph 0 to 64.767707, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_02_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
+set arrow 2 from 64.830796, graph 0 to 64.830796, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_02_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_02_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_02_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_02_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -62,13 +61,13 @@ plot 'case_02_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 0.8, d = 2, R/d = 2.5: undecided (RMS deviation 7.0%, one seed)'
-set yrange [0:64.256955]
-set xrange [0:66.768039]
+set title 'mu_w = 0.8, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 9.6% [6.6, 11.6])'
+set yrange [0:64.986304]
+set xrange [0:66.830861]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.768039, graph 0 to 64.768039, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_03_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
+set arrow 2 from 64.830861, graph 0 to 64.830861, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_03_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_03_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_03_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_03_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -77,13 +76,13 @@ plot 'case_03_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 1, d = 2, R/d = 2.5: undecided (RMS deviation 7.0%, one seed)'
-set yrange [0:64.256774]
-set xrange [0:66.768039]
+set title 'mu_w = 1, d = 2, R/d = 2.5: hydrostatic zone (RMS deviation 9.6% [6.6, 11.6])'
+set yrange [0:64.986569]
+set xrange [0:66.830873]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.768039, graph 0 to 64.768039, graph 1 nohead lc rgb '#aaaaaa' dt 2
-plot 'case_04_data.dat' u 1:2 w p ls 1 t 'DEM, one seed (no error bar)', \
+set arrow 2 from 64.830873, graph 0 to 64.830873, graph 1 nohead lc rgb '#aaaaaa' dt 2
+plot 'case_04_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_04_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_04_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_04_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
