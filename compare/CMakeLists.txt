@@ -45,3 +45,16 @@ target_link_libraries(siloscope_compare PUBLIC Siloscope::compare_core Siloscope
 
 add_executable(compare app/main.cpp app/paper_command.cpp)
 target_link_libraries(compare PRIVATE Siloscope::compare CLI11::CLI11)
+
+# The reduced-scale study's Fig. 5 table, embedded so that the default sweep can state where its
+# verdicts agree with it (reference_study.cpp); re-embedded whenever the committed table changes.
+set(SILOSCOPE_REFERENCE_TABLE ${PROJECT_SOURCE_DIR}/data/paper/reduced/fig5/table.csv)
+if(EXISTS ${SILOSCOPE_REFERENCE_TABLE})
+  file(READ ${SILOSCOPE_REFERENCE_TABLE} SILOSCOPE_REFERENCE_TABLE_TEXT)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SILOSCOPE_REFERENCE_TABLE})
+else()
+  set(SILOSCOPE_REFERENCE_TABLE_TEXT "")
+endif()
+configure_file(src/reference_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/reference_table.cpp @ONLY)
+target_sources(siloscope_compare PRIVATE src/reference_study.cpp
+                                         ${CMAKE_CURRENT_BINARY_DIR}/reference_table.cpp)

@@ -19,6 +19,7 @@
 
 #include "paper_command.hpp"
 #include "siloscope/compare/default_scenario.hpp"
+#include "siloscope/compare/reference_study.hpp"
 #include "siloscope/compare/html_report.hpp"
 #include "siloscope/compare/pipeline.hpp"
 #include "siloscope/compare/profile_file.hpp"
@@ -409,6 +410,11 @@ std::optional<Rows> run_and_analyze_sweep(const Options& o) {
   out.context.packing_note = run.plan.packing_note;
   out.context.scaling = std::string(to_string(sweep.scaling)) +
                         ", R = " + shortest(run.plan.radius_fixed) + " in the fixed unit (d = 1)";
+  // On the embedded default, say where its fast shortcuts give other verdicts than the paper's
+  // protocol at the reduced scale, and how the set-ups differ.
+  if (o.scenario.empty())
+    out.context.notes = reference_lines(out.rows, reduced_scale_verdicts(),
+                                        embedded_default_against_reduced_scale());
   return out;
 }
 

@@ -208,6 +208,7 @@ std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
                   "contacts with |F_t| >= (1 - 1e-3) mu |F_n|; errors are standard errors over seeds; [low, high] are bootstrap intervals; r1 = lag-1 "
                   "autocorrelation of Janssen's normalised residuals (structured above -1/n + "
                   "1.645/sqrt(n))");
+  lines.insert(lines.end(), x.notes.begin(), x.notes.end());
   return lines;
 }
 

@@ -14,6 +14,7 @@ add_executable(compare_tests
   paper_plan_test.cpp
   profile_file_test.cpp
   range_test.cpp
+  reference_study_test.cpp
   statistics_test.cpp
   verdict_test.cpp
   sweep_test.cpp

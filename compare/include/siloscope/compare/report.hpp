@@ -36,6 +36,7 @@ struct ReportContext {
   double surface_fraction = 0.5;
   bool free_rho = false;
   bool density_profile = false;
+  std::vector<std::string> notes;  // further header lines (e.g. the agreement with a reference)
 };
 
 std::string format_table(const std::vector<PointResult>& rows, const ReportContext& context,
