@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "siloscope/compare/plots.hpp"
 
@@ -18,13 +19,15 @@ dem::RunData read_run(const std::string& path) {
     return dem::read_run_file(path);
   } catch (const std::exception& e) {
     const std::string what = e.what();
-    const std::string hint = " (not a complete dem run file, or one written by an older dem: rerun it)";
+    const std::string hint =
+        " (not a complete dem run file, or one written by an older dem: rerun it)";
     throw std::invalid_argument(what.find(path) != std::string::npos ? what + hint
                                                                      : path + ": " + what + hint);
   }
 }
 
-SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, const RunnerOptions& runner) {
+SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options,
+                   const RunnerOptions& runner) {
   LocalExecutor local(1);
   return run_sweep(cache, options, local, runner);
 }
@@ -88,6 +91,30 @@ std::vector<PointResult> analyze_sweep(const SweepRun& run, EnsembleOptions ense
   return out;
 }
 
+std::string seed_group_key(const std::string& scenario_toml) {
+  namespace keys = dem::scenario_keys;
+  // Dotted key names ("initial.packing") against the TOML's [section] and key lines.
+  const auto is_key = [](std::string_view dotted, std::string_view section, std::string_view line) {
+    const std::size_t dot = dotted.rfind('.');
+    const std::string_view key_section = dot == std::string_view::npos ? "" : dotted.substr(0, dot);
+    const std::string_view name = dot == std::string_view::npos ? dotted : dotted.substr(dot + 1);
+    if (key_section != section || line.rfind(name, 0) != 0) return false;
+    const std::size_t after = line.find_first_not_of(' ', name.size());
+    return after != std::string_view::npos && line[after] == '=';
+  };
+  std::istringstream in(scenario_toml);
+  std::string line, section, key;
+  while (std::getline(in, line)) {
+    if (line.size() > 1 && line.front() == '[' && line.back() == ']')
+      section = line.substr(1, line.size() - 2);
+    if (is_key(keys::seed.path, section, line) || is_key(keys::threads.path, section, line) ||
+        is_key(keys::initial_packing.path, section, line))
+      continue;
+    key += line + "\n";
+  }
+  return key;
+}
+
 std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
                                        EnsembleOptions ensemble, bool before_motion,
                                        const AnalysisOptions& analysis, std::string* stage_used) {
@@ -98,12 +125,7 @@ std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
   std::vector<dem::RunData> runs;
   for (std::size_t i = 0; i < paths.size(); ++i) {
     runs.push_back(read_run(paths[i]));
-    std::istringstream in(runs.back().scenario_toml);
-    std::string line, key;
-    while (std::getline(in, line))
-      if (line.rfind(dem::scenario_keys::seed.name(), 0) != 0 &&
-          line.rfind(dem::scenario_keys::threads.name(), 0) != 0)
-        key += line + "\n";
+    const std::string key = seed_group_key(runs.back().scenario_toml);
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(i);
   }

@@ -238,3 +238,21 @@ TEST(BatchFilling, ApparentMassCurveIsFittedFromTheBatches) {
   EXPECT_EQ(c.apparent_mass->goodness.points, 4u);
   fs::remove_all(dir);
 }
+
+// Seeds of a shared-packing sweep start from their own seed's packing: --from must still group
+// them into one point, and must not group runs that differ in anything else.
+TEST(SeedGroupKey, IgnoresSeedThreadsAndThePackingOnly) {
+  const std::string a = "preset = \"paper\"\nseed = 3\nthreads = 0\n\n[walls]\nmu_cylinder = 0.2\n"
+                        "\n[initial]\npacking = \"/cache/aaa/run.h5\"\n\n[motion]\nvelocity = 0.001\n";
+  std::string b = a;
+  b.replace(b.find("seed = 3"), 8, "seed = 4");
+  b.replace(b.find("threads = 0"), 11, "threads = 2");
+  b.replace(b.find("aaa"), 3, "bbb");
+  EXPECT_EQ(sc::seed_group_key(a), sc::seed_group_key(b));
+  std::string c = a;
+  c.replace(c.find("mu_cylinder = 0.2"), 17, "mu_cylinder = 0.4");
+  EXPECT_NE(sc::seed_group_key(a), sc::seed_group_key(c));
+  std::string d = a;  // a key named like a skipped one, in another section, still counts
+  d.replace(d.find("velocity = 0.001"), 16, "seed = 0.001");
+  EXPECT_NE(sc::seed_group_key(a), sc::seed_group_key(d));
+}

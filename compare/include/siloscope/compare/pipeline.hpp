@@ -35,8 +35,11 @@ SweepRun run_sweep(const CaseCache& cache, const SweepOptions& options, Executor
 std::vector<PointResult> analyze_sweep(const SweepRun& run, EnsembleOptions ensemble,
                                        const AnalysisOptions& analysis);
 
-// Given run files: seeds of one case (same resolved scenario up to `seed` and `threads`) form one
-// point, in own units (d = 1). The stage: ensemble.stage if set, else relax, motion or settle,
+// What seeds of one case share: the resolved scenario TOML without `seed`, `threads` and
+// `initial.packing` (each seed of a shared-packing sweep starts from its own seed's packing).
+std::string seed_group_key(const std::string& scenario_toml);
+
+// Given run files: seeds of one case (the same seed_group_key) form one point, in own units (d = 1). The stage: ensemble.stage if set, else relax, motion or settle,
 // the latest the runs have (settle with before_motion). Throws naming a file that cannot be read.
 std::vector<PointResult> analyze_files(const std::vector<std::string>& paths,
                                        EnsembleOptions ensemble, bool before_motion,
