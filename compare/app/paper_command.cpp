@@ -11,6 +11,7 @@
 #include "siloscope/compare/html_report.hpp"
 #include "siloscope/compare/paper_plan.hpp"
 #include "siloscope/compare/paper_run.hpp"
+#include "siloscope/compare/range.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,6 +29,7 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   std::uint64_t first_seed = 1;
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
   bool dry_run = false, cached_only = false, report = false, force = false;
+  std::string d_text, mu_text;
   app.add_option("--figure", figure, "2, 3, 4, 5, claims or all")->capture_default_str();
   app.add_option("--scale", scale_name, "paper (the paper's set-up) or reduced (about an hour)")
       ->capture_default_str();
@@ -35,6 +37,10 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--first-seed", first_seed, "seed of the first packing")->capture_default_str();
+  app.add_option("--d", d_text,
+                 "only these bead sizes of Fig. 2 (e.g. 2,3; default: the scale's all)");
+  app.add_option("--mu", mu_text,
+                 "only these wall frictions of Figs. 3 and 5 (e.g. 0.2,0.6; default: all)");
   app.add_flag("--dry-run", dry_run, "print the cases and their estimated CPU time, run nothing");
   app.add_flag("--cached-only", cached_only,
                "run no DEM case: draw the figures and claims from the cases already cached");
@@ -59,7 +65,11 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   }
   if (format != "markdown" && format != "json")
     throw std::invalid_argument("--format '" + format + "': use markdown or json");
-  const PaperPlan plan = plan_paper(paper_scale(scale_name), figure, seeds, first_seed);
+  const PaperScale scale =
+      restrict_scale(paper_scale(scale_name),
+                     d_text.empty() ? std::vector<double>{} : parse_range(d_text, 1.0, "--d"),
+                     mu_text.empty() ? std::vector<double>{} : parse_range(mu_text, 0.2, "--mu"));
+  const PaperPlan plan = plan_paper(scale, figure, seeds, first_seed);
   if (dry_run) {
     std::cout << format_plan(plan, format);
     return 0;

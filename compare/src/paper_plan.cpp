@@ -207,6 +207,34 @@ PaperScale paper_scale(const std::string& name) {
   throw std::invalid_argument("--scale '" + name + "': use paper or reduced");
 }
 
+PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters,
+                          const std::vector<double>& mu_w) {
+  const auto keep = [&](std::vector<double>& planned, const std::vector<double>& wanted,
+                        const char* option) {
+    if (wanted.empty()) return;
+    for (double v : wanted)
+      if (std::none_of(planned.begin(), planned.end(),
+                       [&](double p) { return std::fabs(p - v) <= 1e-9 * std::max(1.0, p); })) {
+        std::string list;
+        for (double p : planned) {
+          if (!list.empty()) list += ',';
+          list += shortest_text(p);
+        }
+        throw std::invalid_argument(std::string(option) + " " + shortest_text(v) + ": the " +
+                                    scale.name + " scale plans " + list + "; give some of these");
+      }
+    std::vector<double> kept;
+    for (double p : planned)
+      if (std::any_of(wanted.begin(), wanted.end(),
+                      [&](double v) { return std::fabs(p - v) <= 1e-9 * std::max(1.0, p); }))
+        kept.push_back(p);
+    planned = kept;
+  };
+  keep(scale.diameters, diameters, "--d");
+  keep(scale.mu_w, mu_w, "--mu");
+  return scale;
+}
+
 PaperPlan plan_paper(const PaperScale& scale, const std::string& figure, int seeds,
                      std::uint64_t first_seed) {
   if (seeds < 1)

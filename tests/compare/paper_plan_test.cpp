@@ -109,6 +109,40 @@ TEST(PaperPlan, BadInputIsRefused) {
   EXPECT_THROW(sc::plan_paper(narrow, "2", 1), std::invalid_argument);
 }
 
+// A part of a figure is the same cases (same specs, hence the same cache keys) as in the whole.
+TEST(PaperPlan, PartOfAFigureKeepsEachCaseSpec) {
+  const sc::PaperScale reduced = sc::paper_scale("reduced");
+  const sc::PaperPlan whole = sc::plan_paper(reduced, "all", 2);
+  const sc::PaperPlan part =
+      sc::plan_paper(sc::restrict_scale(reduced, {2.0, 3.0}, {0.6}), "all", 2);
+  EXPECT_EQ(count_of(part, "2"), 4u);  // d = 2, 3 x 2 seeds
+  EXPECT_EQ(count_of(part, "3"), 2u);
+  EXPECT_EQ(count_of(part, "5"), 2u);
+  EXPECT_EQ(count_of(part, "4"), count_of(whole, "4"));
+  for (const sc::PaperCase& c : part.cases) {
+    const auto same =
+        std::find_if(whole.cases.begin(), whole.cases.end(), [&](const sc::PaperCase& w) {
+          return w.spec.label == c.spec.label && w.spec.sets == c.spec.sets;
+        });
+    EXPECT_NE(same, whole.cases.end()) << c.spec.label << " is not a case of the whole plan";
+    if (c.figure == "2") {
+      EXPECT_TRUE(c.diameter == 2.0 || c.diameter == 3.0);
+    }
+    if (c.figure == "3" || c.figure == "5") {
+      EXPECT_DOUBLE_EQ(c.mu_w, 0.6);
+    }
+  }
+  try {
+    sc::restrict_scale(reduced, {4.0}, {});
+    FAIL() << "d = 4 is not in the reduced scale";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--d 4: the reduced scale plans 1,1.5,2,3"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(sc::restrict_scale(reduced, {}, {0.5}), std::invalid_argument);
+}
+
 TEST(PaperPlan, DryRunJsonThroughTheCli) {
   const auto start = std::chrono::steady_clock::now();
   // "false" as dem: a dry run must not call dem at all.

@@ -43,6 +43,13 @@ struct PaperScale {
 // "paper" or "reduced"; throws std::invalid_argument naming --scale for another name.
 PaperScale paper_scale(const std::string& name);
 
+// Part of a figure: the scale with only the listed bead sizes (Fig. 2) and wall frictions
+// (Figs. 3 and 5), so that a machine can run a figure a part at a time into the shared cache;
+// every case keeps the spec (and cache key) it has in the whole plan. An empty list keeps the
+// scale's. Throws std::invalid_argument naming --d or --mu for a value the scale does not plan.
+PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters,
+                          const std::vector<double>& mu_w);
+
 // The engine's measured speed (bench/README.md: 1.27e7 particle-steps/s per core at 20000 beads).
 inline constexpr double kParticleStepsPerCoreSecond = 1.27e7;
 inline constexpr double kDtTau = 1e-4;  // the `paper` preset's dt, in each bead's tau
