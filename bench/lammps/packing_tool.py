@@ -3,7 +3,10 @@
 
 Subcommands
   insert     random non-overlapping (sequential) insertion of N beads in a tall cylinder at a
-             given volume fraction -> LAMMPS data file (atom_style sphere), zero velocities
+             given volume fraction, zero velocities -> LAMMPS data file (atom_style sphere), or
+             an HDF5 packing if the output name ends in .h5
+  stack      K copies of an HDF5 packing on top of each other (a taller column, same silo),
+             optionally with fresh random velocities and zero spin
   to-data    HDF5 packing (layout below) -> LAMMPS data file (atom_style sphere)
   to-h5      LAMMPS text dump (custom: id x y z vx vy vz omegax omegay omegaz radius, any
              column order, any extra columns) -> HDF5 packing
@@ -33,7 +36,8 @@ def write_h5(path, ids, x, v, w, radius, step=0, time=0.0, attrs=None):
     order = np.argsort(ids)
     ids, x, v, w, radius = ids[order], x[order], v[order], w[order], radius[order]
     n = len(ids)
-    kw = dict(compression="gzip", compression_opts=9, shuffle=True)
+    # gzip 9 takes ~20 s on 2e6 beads for a few per cent; big packings get level 1
+    kw = dict(compression="gzip", compression_opts=9 if n <= 200000 else 1, shuffle=True)
     with h5py.File(path, "w") as f:
         g = f.create_group("particles/grains")
         for name, arr in (("position", x), ("velocity", v), ("angular_velocity", w)):
@@ -98,44 +102,85 @@ def read_dump(path):
 # ------------------------------------------------------------------ random insertion
 def insert(n, radius, silo_radius, phi, seed, zmin=0.0, clearance=0.0, max_tries=2000):
     """Random sequential addition, non-overlapping, in the cylinder r <= R - a, z in
-    [zmin + a, zmin + a + H] with H chosen for volume fraction phi of that region."""
+    [zmin + a, zmin + a + H] with H chosen for volume fraction phi of that region.
+
+    Try i draws three uniforms u (rng.random(), in that order) and places a candidate at
+    r = (R - a) sqrt(u0), theta = 2 pi u1, z = zmin + a + H u2; it is kept if it lies at least
+    2a + clearance from every bead kept before it. The tries are made in blocks (a k-d tree of
+    the beads kept so far, then the overlaps inside the block in order), which gives exactly
+    the bead-by-bead result in O(N log N)."""
+    from scipy.spatial import cKDTree
     rng = np.random.default_rng(seed)
     rin = silo_radius - radius
     area = math.pi * rin * rin
     height = n * (4.0 / 3.0) * math.pi * radius ** 3 / phi / area
     dmin = 2 * radius + clearance
-    cell = dmin
-    grid = {}
-    pos = np.empty((n, 3))
+    dmin2 = dmin * dmin
+    reach = dmin * (1.0 + 1e-9)   # the tree finds candidates, the exact test below decides
+    kept = []
     k = 0
     tries = 0
+    tree = None
     while k < n:
-        tries += 1
-        if tries > max_tries * n:
+        block = min(max(4096, 2 * (n - k)), 1 << 19)
+        block = min(block, max_tries * n - tries)
+        if block <= 0:
             raise RuntimeError("insertion failed: phi too high")
-        rr = rin * math.sqrt(rng.random())
-        th = 2 * math.pi * rng.random()
-        p = np.array([rr * math.cos(th), rr * math.sin(th), zmin + radius + height * rng.random()])
-        c = tuple((p // cell).astype(int))
-        ok = True
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                for dz in (-1, 0, 1):
-                    for j in grid.get((c[0] + dx, c[1] + dy, c[2] + dz), ()):
-                        if np.sum((pos[j] - p) ** 2) < dmin * dmin:
-                            ok = False
-                            break
-                    if not ok:
-                        break
-                if not ok:
-                    break
-            if not ok:
-                break
-        if ok:
-            pos[k] = p
-            grid.setdefault(c, []).append(k)
-            k += 1
+        tries += block
+        u = rng.random((block, 3))   # the same stream as 3 scalar draws per try
+        rr = rin * np.sqrt(u[:, 0])
+        th = 2 * math.pi * u[:, 1]
+        # math.cos/sin, not numpy's SIMD ones, so that every platform places the same beads
+        p = np.column_stack([rr * np.fromiter(map(math.cos, th), float, block),
+                             rr * np.fromiter(map(math.sin, th), float, block),
+                             zmin + radius + height * u[:, 2]])
+        ok = np.ones(block, dtype=bool)
+        if tree is not None:
+            _, j = tree.query(p, k=1, distance_upper_bound=reach)
+            near = j < tree.n
+            q = tree.data[j[near]] - p[near]
+            ok[np.flatnonzero(near)[(q[:, 0] * q[:, 0] + q[:, 1] * q[:, 1] + q[:, 2] * q[:, 2]) < dmin2]] = False
+            # a nearest neighbour just outside dmin hides no closer one: the tree's distance is
+            # exact to rounding, and reach exceeds dmin by far more
+        s = np.flatnonzero(ok)
+        pairs = cKDTree(p[s]).query_pairs(reach, output_type="ndarray")
+        if len(pairs):
+            q = p[s[pairs[:, 0]]] - p[s[pairs[:, 1]]]
+            pairs = pairs[(q[:, 0] * q[:, 0] + q[:, 1] * q[:, 1] + q[:, 2] * q[:, 2]) < dmin2]
+        if len(pairs):
+            lo, hi = pairs.min(axis=1), pairs.max(axis=1)
+            order = np.argsort(hi, kind="stable")
+            keep = np.ones(len(s), dtype=bool)
+            for a_, b_ in zip(lo[order].tolist(), hi[order].tolist()):
+                if keep[a_]:        # a_ < b_: a_'s fate is already settled
+                    keep[b_] = False
+            s = s[keep]
+        s = s[:n - k]
+        kept.append(p[s])
+        k += len(s)
+        pos = np.concatenate(kept)
+        tree = cKDTree(pos) if k < n else None
     return pos, height
+
+
+def stack(ids, x, v, w, radius, copies, gap=0.05):
+    """copies of a packing on top of each other: copy j shifted up by j (z_top + a + gap), z_top
+    being the highest bead centre (so the copies do not overlap), ids renumbered 1..copies*N."""
+    shift = x[:, 2].max() + radius.max() + gap
+    n = len(ids)
+    order = np.argsort(ids, kind="stable")
+    x, v, w, radius = x[order], v[order], w[order], radius[order]
+    X = np.concatenate([x + np.array([0.0, 0.0, j * shift]) for j in range(copies)])
+    return (np.arange(1, copies * n + 1, dtype=np.int64), X, np.tile(v, (copies, 1)),
+            np.tile(w, (copies, 1)), np.tile(radius, copies), shift)
+
+
+def random_velocities(radius, ke, seed):
+    """Gaussian velocities (default_rng(seed).standard_normal((N, 3))), scaled so that the
+    translational kinetic energy per bead is exactly ke (m g d)."""
+    m = DENSITY * 4.0 / 3.0 * math.pi * radius ** 3
+    v = np.random.default_rng(seed).standard_normal((len(radius), 3))
+    return v * math.sqrt(ke / np.mean(0.5 * m * np.sum(v * v, axis=1)))
 
 
 def stats(ids, x, v, w, radius, silo_radius):
@@ -166,6 +211,14 @@ def main(argv=None):
     a.add_argument("--diameter", type=float, default=1.0)
     a.add_argument("--phi", type=float, default=0.13)
     a.add_argument("--seed", type=int, default=1)
+    a.add_argument("--preset", default="landry", help="/parameters attribute of an .h5 output")
+    s = sp.add_parser("stack", help="copies of a packing on top of each other")
+    s.add_argument("h5")
+    s.add_argument("out")
+    s.add_argument("--copies", type=int, required=True)
+    s.add_argument("--ke", type=float, default=None,
+                   help="replace velocities by Gaussian ones with this translational KE per bead (m g d), spin 0")
+    s.add_argument("--seed", type=int, default=1, help="seed of --ke's velocities (numpy default_rng)")
     b = sp.add_parser("to-data")
     b.add_argument("h5")
     b.add_argument("out")
@@ -191,9 +244,15 @@ def main(argv=None):
         pos, height = insert(args.n, a, args.silo_radius, args.phi, args.seed)
         ids = np.arange(1, args.n + 1)
         z0 = np.zeros((args.n, 3))
-        write_data(args.out, ids, pos, z0, z0, np.full(args.n, a), args.silo_radius,
-                   zhi=pos[:, 2].max() + 2 * args.diameter,
-                   title="random insertion N=%d phi=%g seed=%d" % (args.n, args.phi, args.seed))
+        title = "random insertion N=%d phi=%g seed=%d" % (args.n, args.phi, args.seed)
+        if args.out.endswith(".h5"):
+            write_h5(args.out, ids, pos, z0, z0, np.full(args.n, a),
+                     attrs={"silo_radius": float(args.silo_radius), "preset": args.preset,
+                            "made_by": "packing_tool.py insert --n %d --silo-radius %.17g --phi %g --seed %d"
+                            % (args.n, args.silo_radius, args.phi, args.seed)})
+        else:
+            write_data(args.out, ids, pos, z0, z0, np.full(args.n, a), args.silo_radius,
+                       zhi=pos[:, 2].max() + 2 * args.diameter, title=title)
         print("inserted %d beads, region height %.3f (z %.3f .. %.3f)"
               % (args.n, height, pos[:, 2].min(), pos[:, 2].max()))
     elif args.cmd == "to-data":
@@ -216,6 +275,25 @@ def main(argv=None):
         write_h5(args.out, ids, x, v, w, radius, step=step, time=step * args.dt, attrs=attrs)
         s = stats(ids, x, v, w, radius, args.silo_radius)
         print(" ".join("%s=%.6g" % kv for kv in s.items()))
+    elif args.cmd == "stack":
+        if args.copies < 1:
+            raise SystemExit("stack: --copies must be at least 1")
+        if args.copies == 1 and args.ke is None:
+            import shutil
+            shutil.copyfile(args.h5, args.out)   # the packing itself, byte for byte
+            return 0
+        ids, x, v, w, radius, step, time, attrs = read_h5(args.h5)
+        ids, x, v, w, radius, shift = stack(ids, x, v, w, radius, args.copies)
+        how = "packing_tool.py stack --copies %d from %s (shift %.17g d)" % (
+            args.copies, args.h5.rsplit("/", 1)[-1], shift)
+        if args.ke is not None:
+            v = random_velocities(radius, args.ke, args.seed)
+            w = np.zeros_like(w)
+            how += "; Gaussian velocities, translational KE %g m g d per bead, seed %d, spin 0" % (
+                args.ke, args.seed)
+        attrs["made_by"] = how
+        write_h5(args.out, ids, x, v, w, radius, step=0, time=0.0, attrs=attrs)
+        print("stacked %d copies: N = %d, z_top %.4f" % (args.copies, len(ids), x[:, 2].max()))
     elif args.cmd == "lowest":
         ids, x, v, w, radius, step, time, attrs = read_h5(args.h5)
         if not 0 < args.n <= len(ids):
