@@ -76,7 +76,7 @@ while [ $# -gt 0 ]; do
     --stage) STAGES="$2"; shift 2 ;;
     --json) JSON="$2"; shift 2 ;;
     --make-packings-only) PACKINGS_ONLY=1; shift ;;
-    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,38p' "$0"; exit 0 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
