@@ -203,7 +203,8 @@ run_lammps() {  # ranks rundir datafile nsteps R VW final(1: write the final dum
 # dt = 1e-4, `landry`, mu = mu_w = 0.5 (bench/silo_bench.toml) as LAMMPS.
 # motion: one settle step, then nsteps of the cylinder sliding up; settle and pour: nsteps of
 # the settle stage with walls at rest (ke_threshold tiny: it must not end early).
-# The rate is the stepping loop's own (not start-up/IO), as LAMMPS's "Loop time" is.
+# The rate is the stepping loop's own (not start-up/IO, not the sampling of observables), as
+# LAMMPS's "Loop time" is.
 run_siloscope() {  # threads rundir packing.h5 nsteps stage N R
   local t="$1" d="$2" packing="$3" nsteps="$4" stage="$5" n="$6" R="$7"
   local dem="$ROOT/build/bin/dem" toml="$ROOT/bench/silo_bench.toml"
@@ -221,7 +222,11 @@ run_siloscope() {  # threads rundir packing.h5 nsteps stage N R
       "$dem" run "$toml" --out "$d/tmp.h5" --force --threads "$t" "${sets[@]}" > "$d/out.txt" 2>&1 || return 1
   local rss wall rate steps
   read -r rss wall < "$d/time.txt"
-  rate=$(sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s/\1/p' "$d/out.txt" | tail -1)
+  # dem's stepping rate without its sampling of observables (a full profile set at each stage's
+  # start and end, which at 2e6 beads costs seconds); LAMMPS's Loop time keeps its light thermo
+  # and one stress/atom per 100 steps. A dem without that line: the whole loop's rate.
+  rate=$(sed -n 's/^dem: stepping .*, \([0-9.e+]*\) particle-steps\/s/\1/p' "$d/out.txt" | tail -1)
+  [ -n "$rate" ] || rate=$(sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s/\1/p' "$d/out.txt" | tail -1)
   steps=$(sed -n 's/^dem: \([0-9]*\) steps in .*/\1/p' "$d/out.txt" | tail -1)
   local ke
   ke=$("$PY" - "$d/tmp.h5" "$d" "$stage" "$n" <<'EOF'

@@ -2,6 +2,7 @@
 #include "siloscope/dem/protocol.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -106,11 +107,32 @@ double Protocol::mean_kinetic_energy() const {
   return n ? sim_.kinetic_energy() / static_cast<double>(n) : 0.0;
 }
 
+namespace {
+
+// Adds the wall time of its scope to `total`: what measuring and writing cost, kept apart from
+// the stepping so that a rate can be quoted for the stepping alone.
+class ScopeTimer {
+ public:
+  explicit ScopeTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopeTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  ScopeTimer(const ScopeTimer&) = delete;
+  ScopeTimer& operator=(const ScopeTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
 std::int64_t Protocol::steps_of(double duration) const {
   return std::llround(duration / scenario_.dt);
 }
 
 void Protocol::sample() {
+  const ScopeTimer timer(output_seconds_);
   if (!samples_.empty() && samples_.back().step == sim_.step_index() &&
       samples_.back().stage == position_.stage)
     return;
@@ -169,7 +191,10 @@ bool Protocol::advance_to(std::int64_t end_step, const std::string& stage,
     sim_.step();
     const std::int64_t step = sim_.step_index();
     if (step % sample_every == 0) sample();
-    if (frame_every && step % frame_every == 0) frames_->append(step, sim_.time(), sim_.particles());
+    if (frame_every && step % frame_every == 0) {
+      const ScopeTimer timer(output_seconds_);
+      frames_->append(step, sim_.time(), sim_.particles());
+    }
     if ((step - position_.stage_start_step) % check != 0) continue;
     if (progress) {
       std::ostringstream status;
@@ -184,8 +209,10 @@ bool Protocol::advance_to(std::int64_t end_step, const std::string& stage,
     }
     if (stop_early && stop_early()) return true;
     const bool stop = (stop_flag_ && stop_flag_->load()) || (stop_time_ >= 0 && sim_.time() >= stop_time_);
-    if (checkpoint_writer_ && (stop || (checkpoint_every && step % checkpoint_every == 0)))
+    if (checkpoint_writer_ && (stop || (checkpoint_every && step % checkpoint_every == 0))) {
+      const ScopeTimer timer(output_seconds_);
       checkpoint_writer_(*this);
+    }
     if (stop) throw Interrupted("stopped at t = " + std::to_string(sim_.time()) + " tau");
   }
   return false;

@@ -160,6 +160,9 @@ class Protocol {
   // Batch filling: the sample index recorded after each batch settled.
   const std::vector<std::size_t>& batch_samples() const { return batch_samples_; }
   bool finished() const { return position_.stage >= 4; }
+  // Wall time spent so far on sampling observables, storing frames and writing checkpoints (in
+  // this process), in seconds: the part of a run that is measurement, not stepping.
+  double output_seconds() const { return output_seconds_; }
   ProtocolPosition position() const;
 
   // Restores a checkpointed protocol (used by the run-file reader).
@@ -190,6 +193,7 @@ class Protocol {
   std::vector<std::size_t> batch_samples_;
   std::function<void(const Protocol&)> checkpoint_writer_;
   double checkpoint_interval_ = 0.0;
+  double output_seconds_ = 0.0;
   double stop_time_ = -1.0;
   const std::atomic<bool>* stop_flag_ = nullptr;
 };
