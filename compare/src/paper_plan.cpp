@@ -185,8 +185,9 @@ PaperScale paper_scale(const std::string& name) {
   }
   if (name == "reduced") {
     // Same protocol; the silo is 0.5 of the paper's (R/d = 5, 2.5, 1.67 at d = 1, 2, 3: the
-    // d = 4 bead does not fit, R/d would be 1.25), the drop height shrinks with it, and the wall
-    // travel is a fifth.
+    // d = 4 bead does not fit, R/d would be 1.25) and the drop height shrinks with it. The wall
+    // travel stays the paper scale's 0.05 d: measured on this silo (docs/convergence.md), M_app
+    // is still falling at 0.02 d and levels off from 0.035-0.04 d.
     s.radius = 5.0;
     s.drop_height = 140.0;
     s.diameters = {1.0, 1.5, 2.0, 3.0};
@@ -195,13 +196,13 @@ PaperScale paper_scale(const std::string& name) {
     s.ke_threshold = 1e-5;
     s.settle_time = 20.0;
     s.restart_settle = 2.0;
-    s.travel = 0.02;
+    s.travel = 0.05;
     s.relax_time = 10.0;
     s.rationale =
         "the paper's protocol in a silo half as wide: R = 5, filled to 6 silo diameters (5535 "
         "beads at d = 1), dropped from z = 140; bead sizes d = 1, 1.5, 2, 3 (R/d 5 to 1.67; d = 4 "
         "would give R/d = 1.25); the mu_w series at d = 2 has R/d = 2.5; 5 batches of at most 5 "
-        "tau settling each, settling threshold 1e-5 m g d, wall travel 0.02 d, relaxation 10 tau";
+        "tau settling each, settling threshold 1e-5 m g d, wall travel 0.05 d, relaxation 10 tau";
     return s;
   }
   throw std::invalid_argument("--scale '" + name + "': use paper or reduced");

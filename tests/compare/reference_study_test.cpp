@@ -110,7 +110,7 @@ TEST(ReferenceStudy, DefaultAgainstReducedScaleNamesTheSetUps) {
   };
   EXPECT_TRUE(has("R/d 3 against 2.5"));
   EXPECT_TRUE(has("contact preset landry against paper"));
-  EXPECT_TRUE(has("wall at 0.01 d/tau for 0.1 d against 0.001 d/tau for 0.02 d"));
+  EXPECT_TRUE(has("wall at 0.01 d/tau for 0.1 d against 0.001 d/tau for 0.05 d"));
 }
 
 }  // namespace
