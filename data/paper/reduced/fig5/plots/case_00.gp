@@ -17,12 +17,12 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.2, d = 2, R/d = 2.5: breaks down (RMS deviation 24.1% [20.4, 26.9])'
-set yrange [0:40.912436]
-set xrange [0:66.893658]
+set title 'mu_w = 0.2, d = 2, R/d = 2.5: undecided (RMS deviation 7.0% [4.5, 8.1])'
+set yrange [0:23.246264]
+set xrange [0:66.97177]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.893658, graph 0 to 64.893658, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.97177, graph 0 to 64.97177, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_00_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_00_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \

@@ -17,13 +17,14 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.4, d = 2, R/d = 2.5: breaks down (RMS deviation 35.7% [32.0, 38.8])'
-set yrange [0:50.354156]
-set xrange [0:66.894617]
+set title 'mu_w = 0.4, d = 2, R/d = 2.5: breaks down (RMS deviation 38.6% [36.0, 40.9])'
+set yrange [0:37.643343]
+set xrange [0:66.989351]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894617, graph 0 to 64.894617, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989351, graph 0 to 64.989351, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_01_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
+  'case_01_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_01_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
   'case_01_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_01_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \

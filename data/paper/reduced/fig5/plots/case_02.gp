@@ -17,14 +17,13 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.6, d = 2, R/d = 2.5: breaks down (RMS deviation 38.9% [35.4, 42.2])'
-set yrange [0:52.377217]
-set xrange [0:66.894674]
+set title 'mu_w = 0.6, d = 2, R/d = 2.5: breaks down (RMS deviation 42.2% [40.7, 43.4])'
+set yrange [0:43.321848]
+set xrange [0:66.989419]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894674, graph 0 to 64.894674, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989419, graph 0 to 64.989419, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_02_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
-  'case_02_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_02_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_02_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_02_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \

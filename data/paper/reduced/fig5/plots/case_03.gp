@@ -17,13 +17,14 @@ set size 1,0.66
 set origin 0,0.34
 set xlabel 'depth h below the free surface (d)'
 set ylabel 'sigma_zz (m g/d^2)'
-set title 'mu_w = 0.8, d = 2, R/d = 2.5: breaks down (RMS deviation 39.5% [36.9, 42.4])'
-set yrange [0:52.791596]
-set xrange [0:66.894658]
+set title 'mu_w = 0.8, d = 2, R/d = 2.5: breaks down (RMS deviation 49.4% [44.4, 52.8])'
+set yrange [0:44.680953]
+set xrange [0:66.989136]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894658, graph 0 to 64.894658, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989136, graph 0 to 64.989136, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_03_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
+  'case_03_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_03_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_03_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_03_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \

@@ -14,12 +14,12 @@ set multiplot layout 2,3
 set xlabel 'depth h (d)'
 set ylabel 'sigma_zz (m g/d^2)'
 set key top left font ',8'
-set title 'mu_w = 0.2, d = 2, R/d = 2.5: breaks down (RMS deviation 24.1% [20.4, 26.9])'
-set yrange [0:40.912436]
-set xrange [0:66.893658]
+set title 'mu_w = 0.2, d = 2, R/d = 2.5: undecided (RMS deviation 7.0% [4.5, 8.1])'
+set yrange [0:23.246264]
+set xrange [0:66.97177]
 set key top left
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.893658, graph 0 to 64.893658, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.97177, graph 0 to 64.97177, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
   'case_00_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_00_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
@@ -31,13 +31,14 @@ plot 'case_00_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error 
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 0.4, d = 2, R/d = 2.5: breaks down (RMS deviation 35.7% [32.0, 38.8])'
-set yrange [0:50.354156]
-set xrange [0:66.894617]
+set title 'mu_w = 0.4, d = 2, R/d = 2.5: breaks down (RMS deviation 38.6% [36.0, 40.9])'
+set yrange [0:37.643343]
+set xrange [0:66.989351]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894617, graph 0 to 64.894617, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989351, graph 0 to 64.989351, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_01_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
+  'case_01_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_01_curves.dat' u 1:7 w l ls 7 t 'hydrostatic rho g h', \
   'case_01_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_01_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -47,14 +48,13 @@ plot 'case_01_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error 
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 0.6, d = 2, R/d = 2.5: breaks down (RMS deviation 38.9% [35.4, 42.2])'
-set yrange [0:52.377217]
-set xrange [0:66.894674]
+set title 'mu_w = 0.6, d = 2, R/d = 2.5: breaks down (RMS deviation 42.2% [40.7, 43.4])'
+set yrange [0:43.321848]
+set xrange [0:66.989419]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894674, graph 0 to 64.894674, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989419, graph 0 to 64.989419, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_02_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
-  'case_02_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_02_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_02_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_02_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -63,13 +63,14 @@ plot 'case_02_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error 
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 0.8, d = 2, R/d = 2.5: breaks down (RMS deviation 39.5% [36.9, 42.4])'
-set yrange [0:52.791596]
-set xrange [0:66.894658]
+set title 'mu_w = 0.8, d = 2, R/d = 2.5: breaks down (RMS deviation 49.4% [44.4, 52.8])'
+set yrange [0:44.680953]
+set xrange [0:66.989136]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894658, graph 0 to 64.894658, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989136, graph 0 to 64.989136, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_03_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
+  'case_03_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_03_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_03_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_03_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
@@ -78,13 +79,14 @@ plot 'case_03_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error 
 unset arrow 1
 unset arrow 2
 set yrange [*:*]
-set title 'mu_w = 1, d = 2, R/d = 2.5: breaks down (RMS deviation 39.6% [37.3, 42.4])'
-set yrange [0:52.905199]
-set xrange [0:66.894627]
+set title 'mu_w = 1, d = 2, R/d = 2.5: breaks down (RMS deviation 45.8% [41.8, 49.1])'
+set yrange [0:45.70075]
+set xrange [0:66.989786]
 unset key
 set arrow 1 from 4, graph 0 to 4, graph 1 nohead lc rgb '#aaaaaa' dt 2
-set arrow 2 from 64.894627, graph 0 to 64.894627, graph 1 nohead lc rgb '#aaaaaa' dt 2
+set arrow 2 from 64.989786, graph 0 to 64.989786, graph 1 nohead lc rgb '#aaaaaa' dt 2
 plot 'case_04_data.dat' u 1:2:3 w yerrorbars ls 1 t 'DEM mean +- standard error over 5 seeds', \
+  'case_04_data.dat' u ($1+0.25):2:5 w yerrorbars pt -1 lc rgb '#999999' t 'fit weight (SE raised to a floor), shifted right', \
   'case_04_curves.dat' u 1:6 w l ls 7 t 'hydrostatic rho g h', \
   'case_04_curves.dat' u 1:2 w l ls 2 t 'Janssen fit', \
   'case_04_curves.dat' u 1:3 w l ls 3 t 'Vanel-Clement fit', \
