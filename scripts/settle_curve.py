@@ -18,16 +18,13 @@ import sys
 import h5py
 import numpy as np
 
+from run_samples import stage_samples
+
 
 def settle_series(path):
     with h5py.File(path, "r") as f:
         o = f["observables"]
-        names = [n.decode() if isinstance(n, bytes) else str(n)
-                 for n in f["parameters/protocol"].attrs["stage_names"]]
-        stage = o["stage/value"][()].astype(int)
-        idx = np.flatnonzero(stage == names.index("settle"))
-        if idx.size == 0:
-            raise SystemExit("%s: the settle stage has no sample" % path)
+        idx = stage_samples(f, "settle", path)
         ke = o["kinetic_energy_per_bead/value"][()][idx]
         ratio = o["apparent_mass/value"][()][idx] / o["filling_mass/value"][()][idx]
         return ke, ratio

@@ -18,21 +18,17 @@ import sys
 import h5py
 import numpy as np
 
+from run_samples import stage_names, stage_samples
+
 QUANTITIES = ("apparent_mass", "coulomb_share_wall", "coulomb_share_pair")
 
 
 def motion_series(path):
     with h5py.File(path, "r") as f:
         o = f["observables"]
-        names = [n.decode() if isinstance(n, bytes) else str(n)
-                 for n in f["parameters/protocol"].attrs["stage_names"]]
-        stage = o["stage/value"][()].astype(int)
+        names = stage_names(f)
         speed = np.abs(o["wall_velocity/value"][()])
-        if "motion" not in names:
-            raise SystemExit("%s: no motion stage" % path)
-        moving = stage == names.index("motion")
-        if not moving.any():
-            raise SystemExit("%s: the motion stage has no sample" % path)
+        moving_idx = stage_samples(f, "motion", path)
         # The motion begins where the stage before it ended (/parameters/protocol@stage_end_steps),
         # which need not be a sample time; the wall moves at a constant speed through the stage.
         ends = f["parameters/protocol"].attrs["stage_end_steps"]
@@ -40,7 +36,7 @@ def motion_series(path):
         step, t = o["stage/step"][()], o["stage/time"][()]
         dt = (t[-1] - t[0]) / (step[-1] - step[0])
         t0 = (ends[motion - 1] if motion > 0 else 0) * dt
-        idx = np.flatnonzero(moving)
+        idx = moving_idx
         # (the sample at the stage's very end may record the wall already stopped)
         travel = np.concatenate([[0.0], speed[idx].max() * (t[idx] - t0)])
         before = max(idx[0] - 1, 0)  # the state the motion starts from: the last sample before it
