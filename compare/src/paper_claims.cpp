@@ -59,8 +59,12 @@ int sign_of(const SeedMean& m) {
 }
 
 ClaimResult judge_ordering(int number, const std::string& claim, const std::string& what,
-                           const std::vector<BatchCurve>& curves, bool first_minus_last) {
+                           std::vector<BatchCurve> curves, bool first_minus_last) {
   ClaimResult r{number, claim, "", "undecided", ""};
+  // The figure lists its curves as their cases finished; the claim compares the extremes of d or
+  // mu_w, whatever that order.
+  std::stable_sort(curves.begin(), curves.end(),
+                   [](const BatchCurve& x, const BatchCurve& y) { return x.value < y.value; });
   if (curves.size() < 2) {
     r.why = "fewer than two curves ran";
     return r;

@@ -189,7 +189,8 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
             " pt 7 t '" + label + "', 'curves.dat' index " + std::to_string(block + 1) +
             " u 1:2 w l lc " + std::to_string(colour) + " dt 2 notitle";
     block += 2;
-    BatchCurve curve{label, seed_mean(first), seed_mean(last), seed_mean(final_ratio)};
+    BatchCurve curve{label, seed_mean(first), seed_mean(last), seed_mean(final_ratio),
+                     figure == "2" ? p.d : p.mu_w};
     curves.push_back(curve);
     const dem::RunData& r0 = runs.front();
     std::vector<double> mf_final, ma_final;

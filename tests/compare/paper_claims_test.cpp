@@ -14,8 +14,8 @@ namespace {
 sc::SeedMean sm(double m, double se, int n = 5) { return {m, se, n}; }
 
 sc::BatchCurve curve(const std::string& label, double first, double last, double final_ratio,
-                     double se) {
-  return {label, sm(first, se), sm(last, se), sm(final_ratio, se)};
+                     double se, double value = 0.0) {
+  return {label, sm(first, se), sm(last, se), sm(final_ratio, se), value};
 }
 
 sc::ProfilePoint point(double mu, const std::string& verdict, double a_low = 0,
@@ -58,22 +58,32 @@ TEST(PaperClaims, SaturationEachVerdict) {
 }
 
 TEST(PaperClaims, BeadSizeEachVerdict) {
-  const auto small = curve("d = 1", 0.9, 0.1, 0.40, 0.01),
-             large = curve("d = 4", 0.9, 0.2, 0.55, 0.01);
+  const auto small = curve("d = 1", 0.9, 0.1, 0.40, 0.01, 1.0),
+             large = curve("d = 4", 0.9, 0.2, 0.55, 0.01, 4.0);
   EXPECT_EQ(sc::judge_bead_size({small, large}).verdict, "holds");
-  const auto large_lower = curve("d = 4", 0.9, 0.2, 0.30, 0.01);
+  // Curves arrive in the order their cases finished: the claim still compares d = 4 with d = 1.
+  const auto middle = curve("d = 2", 0.9, 0.1, 0.45, 0.01, 2.0);
+  const sc::ClaimResult shuffled = sc::judge_bead_size({middle, large, small});
+  EXPECT_EQ(shuffled.verdict, "holds");
+  EXPECT_NE(shuffled.numbers.find("(d = 4 minus d = 1)"), std::string::npos) << shuffled.numbers;
+  const auto large_lower = curve("d = 4", 0.9, 0.2, 0.30, 0.01, 4.0);
   EXPECT_EQ(sc::judge_bead_size({small, large_lower}).verdict, "contradicted");
-  const auto large_noisy = curve("d = 4", 0.9, 0.2, 0.45, 0.1);
+  EXPECT_EQ(sc::judge_bead_size({large_lower, small}).verdict, "contradicted");
+  const auto large_noisy = curve("d = 4", 0.9, 0.2, 0.45, 0.1, 4.0);
   EXPECT_EQ(sc::judge_bead_size({small, large_noisy}).verdict, "undecided");
   EXPECT_EQ(sc::judge_bead_size({small}).verdict, "undecided");
 }
 
 TEST(PaperClaims, WallFrictionEachVerdict) {
-  const auto low = curve("mu_w = 0.2", 0.95, 0.5, 0.7, 0.02),
-             high = curve("mu_w = 1", 0.8, 0.05, 0.3, 0.02);
+  const auto low = curve("mu_w = 0.2", 0.95, 0.5, 0.7, 0.02, 0.2),
+             high = curve("mu_w = 1", 0.8, 0.05, 0.3, 0.02, 1.0);
   EXPECT_EQ(sc::judge_wall_friction({low, high}).verdict, "holds");
-  EXPECT_EQ(sc::judge_wall_friction({high, low}).verdict, "contradicted");  // the opposite order
-  const auto low_noisy = curve("mu_w = 0.2", 0.95, 0.5, 0.35, 0.2);
+  EXPECT_EQ(sc::judge_wall_friction({high, low}).verdict, "holds");  // listed in any order
+  // The opposite physics: the larger friction carries more.
+  const auto low_less = curve("mu_w = 0.2", 0.95, 0.5, 0.3, 0.02, 0.2),
+             high_more = curve("mu_w = 1", 0.8, 0.05, 0.7, 0.02, 1.0);
+  EXPECT_EQ(sc::judge_wall_friction({low_less, high_more}).verdict, "contradicted");
+  const auto low_noisy = curve("mu_w = 0.2", 0.95, 0.5, 0.35, 0.2, 0.2);
   EXPECT_EQ(sc::judge_wall_friction({low_noisy, high}).verdict, "undecided");
 }
 

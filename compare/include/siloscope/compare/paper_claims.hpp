@@ -41,14 +41,15 @@ struct ClaimResult {
 struct BatchCurve {
   std::string label;  // e.g. "d = 2"
   SeedMean first_ratio, last_slope, final_ratio;
+  double value = 0.0;  // the curve's d (Fig. 2) or mu_w (Fig. 3): claims 2 and 3 order by it
 };
 ClaimResult judge_saturation(const std::vector<BatchCurve>& curves);
 
 // Claim 2 (Fig. 2): larger beads, larger M_app/M_fill at full fill: the largest bead's final
-// ratio minus the smallest's. Curves in increasing d.
+// ratio minus the smallest's (curves in any order: they are sorted by value).
 ClaimResult judge_bead_size(const std::vector<BatchCurve>& by_diameter);
 // Claim 3 (Fig. 3): larger mu_w, smaller M_app: the smallest mu_w's final ratio minus the
-// largest's. Curves in increasing mu_w.
+// largest's (curves in any order: they are sorted by value).
 ClaimResult judge_wall_friction(const std::vector<BatchCurve>& by_mu);
 
 // One Fig. 5 point after (or before) the wall motion: the fit verdict and its numbers.
