@@ -210,12 +210,15 @@ PaperScale paper_scale(const std::string& name) {
 
 PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters,
                           const std::vector<double>& mu_w) {
+  const auto listed = [](const std::vector<double>& values, double v) {
+    return std::any_of(values.begin(), values.end(),
+                       [&](double x) { return std::fabs(x - v) <= 1e-9 * std::max(1.0, x); });
+  };
   const auto keep = [&](std::vector<double>& planned, const std::vector<double>& wanted,
                         const char* option) {
     if (wanted.empty()) return;
     for (double v : wanted)
-      if (std::none_of(planned.begin(), planned.end(),
-                       [&](double p) { return std::fabs(p - v) <= 1e-9 * std::max(1.0, p); })) {
+      if (!listed(planned, v)) {
         std::string list;
         for (double p : planned) {
           if (!list.empty()) list += ',';
@@ -224,12 +227,7 @@ PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters
         throw std::invalid_argument(std::string(option) + " " + shortest_text(v) + ": the " +
                                     scale.name + " scale plans " + list + "; give some of these");
       }
-    std::vector<double> kept;
-    for (double p : planned)
-      if (std::any_of(wanted.begin(), wanted.end(),
-                      [&](double v) { return std::fabs(p - v) <= 1e-9 * std::max(1.0, p); }))
-        kept.push_back(p);
-    planned = kept;
+    std::erase_if(planned, [&](double p) { return !listed(wanted, p); });
   };
   keep(scale.diameters, diameters, "--d");
   keep(scale.mu_w, mu_w, "--mu");

@@ -93,13 +93,10 @@ std::vector<PointResult> analyze_sweep(const SweepRun& run, EnsembleOptions ense
 
 std::string seed_group_key(const std::string& scenario_toml) {
   namespace keys = dem::scenario_keys;
-  // Dotted key names ("initial.packing") against the TOML's [section] and key lines.
-  const auto is_key = [](std::string_view dotted, std::string_view section, std::string_view line) {
-    const std::size_t dot = dotted.rfind('.');
-    const std::string_view key_section = dot == std::string_view::npos ? "" : dotted.substr(0, dot);
-    const std::string_view name = dot == std::string_view::npos ? dotted : dotted.substr(dot + 1);
-    if (key_section != section || line.rfind(name, 0) != 0) return false;
-    const std::size_t after = line.find_first_not_of(' ', name.size());
+  // A key's line in the TOML dem writes: "name = ..." inside its [table].
+  const auto is_key = [](const auto& k, std::string_view section, std::string_view line) {
+    if (k.table() != section || line.rfind(k.name(), 0) != 0) return false;
+    const std::size_t after = line.find_first_not_of(' ', k.name().size());
     return after != std::string_view::npos && line[after] == '=';
   };
   std::istringstream in(scenario_toml);
@@ -107,8 +104,8 @@ std::string seed_group_key(const std::string& scenario_toml) {
   while (std::getline(in, line)) {
     if (line.size() > 1 && line.front() == '[' && line.back() == ']')
       section = line.substr(1, line.size() - 2);
-    if (is_key(keys::seed.path, section, line) || is_key(keys::threads.path, section, line) ||
-        is_key(keys::initial_packing.path, section, line))
+    if (is_key(keys::seed, section, line) || is_key(keys::threads, section, line) ||
+        is_key(keys::initial_packing, section, line))
       continue;
     key += line + "\n";
   }

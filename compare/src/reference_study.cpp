@@ -11,6 +11,7 @@
 #include "number_text.hpp"
 #include "siloscope/compare/default_scenario.hpp"
 #include "siloscope/compare/paper_plan.hpp"
+#include "siloscope/dem/column_analysis.hpp"
 #include "siloscope/dem/scenario.hpp"
 
 namespace siloscope::compare {
@@ -154,8 +155,7 @@ std::vector<std::string> reference_lines(const std::vector<PointResult>& rows,
 std::vector<std::string> embedded_default_against_reduced_scale() {
   const dem::Scenario here = dem::Scenario::resolve(default_base_scenario(), "embedded", {});
   const PaperScale there = paper_scale("reduced");
-  const double bead_volume = M_PI / 6.0;
-  const double fill = here.particle_count * bead_volume /
+  const double fill = here.particle_count * dem::bead_volume(here.diameter) /
                       (0.6 * M_PI * here.silo_radius * here.silo_radius) / (2 * here.silo_radius);
   const double travel = here.motion_velocity * here.motion_duration;
   return {
