@@ -4,7 +4,7 @@
 // A step of it, in order: select (the neighbour list rebuilt, or the contact list selected again,
 // and the wall lists renewed when stale); then, per block of rows, fill and evaluate (the block's
 // contacts gathered into lanes and evaluated by the contact law) and scatter (each pair's result
-// stored at its entry in the partner's incoming list, the row's own sums formed); then, per bead,
+// stored at its place in the contact list, the row's own sums formed); then, per bead,
 // gather with walls (its incoming pairs and its wall contacts) and kick.
 #include <omp.h>
 
@@ -60,8 +60,8 @@ void Simulation::compute_forces(double closing_kick) {
   PairList& pl = neighbors_.pairs();
   // Released after a run (release_pair_results): every pair of the list writes its result before
   // any gather reads it.
-  if (pl.output.size() != pl.contact_list_size())
-    pl.output.assign(pl.contact_list_size(), PairList::Output{});
+  if (pl.output.size() != pl.output_size())
+    pl.output.assign(pl.output_size(), PairList::Output{});
   with_bead_sizes(equal_beads_, particles_,
                   [&](const auto& sizes) { evaluate_forces(sizes, walls, closing_kick); });
   forces_valid_ = true;
@@ -81,7 +81,6 @@ struct Simulation::ForceViews {
   const std::uint32_t* partner;
   const std::uint32_t* incoming_start;
   const std::uint32_t* incoming_pair;
-  const std::uint32_t* output_of;
   double* pair_shear;
   PairList::Output* pair_output;
   const std::uint8_t* wall_records;
@@ -97,7 +96,6 @@ struct Simulation::ForceViews {
         partner(pl.partner.data()),
         incoming_start(pl.incoming_start.data()),
         incoming_pair(pl.incoming_pair.data()),
-        output_of(pl.output_of.data()),
         pair_shear(pl.shear.lanes()),
         pair_output(pl.output.data()),
         wall_records(walls.data()) {}
@@ -146,8 +144,8 @@ struct Simulation::ForceStep {
     batch.evaluate(law, dt, view.pair_shear + shear_offset(block_first));
   }
 
-  // Pass 1's results of rows [first, last): each pair's stored at its entry in the partner j's
-  // incoming list (no two threads write one place), the row's own side summed (gravity, then the
+  // Pass 1's results of rows [first, last): each pair's stored at its place in the contact list
+  // (PairList::output; no two threads write one place), the row's own side summed (gravity, then the
   // forces on i in row order). A bead whose incoming pairs are all done (rows of this thread's
   // range, from own_first_contact on, which precede it) is gathered now, while its pairs are in
   // cache; the others wait in `deferred` for the barrier.
@@ -161,8 +159,7 @@ struct Simulation::ForceStep {
       for (std::uint32_t k = view.contact_start[i]; k < view.contact_end[i]; ++k) {
         const double* const c = out.contact(k - block_first);
         const Vec3 force = ContactBatch::Columns::get(c, kForce);
-        view.pair_output[view.output_of[k]] = {force,
-                                               ContactBatch::Columns::get(c, kTorquePartner)};
+        view.pair_output[k] = {force, ContactBatch::Columns::get(c, kTorquePartner)};
         f += force;
         t -= ContactBatch::Columns::get(c, kTorqueArmRow);
       }
@@ -184,8 +181,9 @@ struct Simulation::ForceStep {
   // pairs, the only other rows that have it as partner, are done before pass 2.
   SILOSCOPE_HOT_INLINE void gather_with_walls_and_kick(std::size_t i, Vec3 f, Vec3 t) const {
     for (std::uint32_t q = view.incoming_start[i]; q < view.incoming_start[i + 1]; ++q) {
-      f -= view.pair_output[q].force;
-      t -= view.pair_output[q].partner_torque;
+      const PairList::Output& result = view.pair_output[view.incoming_pair[q]];
+      f -= result.force;
+      t -= result.partner_torque;
     }
     // (Most beads are far from every wall: one byte tells.)
     const std::size_t walls_near = walls.count != 0 && view.wall_records[i] != 0 ? walls.count : 0;

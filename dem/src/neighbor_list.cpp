@@ -273,15 +273,12 @@ void NeighborList::build_incoming() {
   for (std::size_t i = 0; i < n; ++i) pl.incoming_start[i + 1] += pl.incoming_start[i];
   const std::size_t total = pl.incoming_start[n];
   reassign(pl.incoming_pair, total, 0u);
-  reassign(pl.output_of, pl.contact_start[n], std::numeric_limits<std::uint32_t>::max());
   // The results start at zero (an open pair's); the next evaluation writes them all.
-  reassign(pl.output, total, PairList::Output{});
+  reassign(pl.output, pl.contact_start[n], PairList::Output{});
   std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
-      const std::uint32_t q = fill[pl.partner[k]]++;
-      pl.incoming_pair[q] = k;
-      pl.output_of[k] = q;
+      pl.incoming_pair[fill[pl.partner[k]]++] = k;
     }
   }
 }

@@ -186,8 +186,8 @@ TEST(Collision, OpeningContactsDeleteTheirHistory) {
         if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j]) continue;
         ++open_in_list;
         EXPECT_EQ(pl.shear.get(k), Vec3::Zero()) << "step " << step;
-        EXPECT_EQ(pl.output[pl.output_of[k]].force, Vec3::Zero()) << "step " << step;
-        EXPECT_EQ(pl.output[pl.output_of[k]].partner_torque, Vec3::Zero()) << "step " << step;
+        EXPECT_EQ(pl.output[k].force, Vec3::Zero()) << "step " << step;
+        EXPECT_EQ(pl.output[k].partner_torque, Vec3::Zero()) << "step " << step;
       }
     }
     for (std::size_t i = 0; i < sim.particles().size(); ++i)

@@ -53,21 +53,22 @@ struct PairList {
   // ascending (entries [incoming_start[j], incoming_start[j + 1])).
   std::vector<std::uint32_t> incoming_start;
   std::vector<std::uint32_t> incoming_pair;
-  // What the last evaluation left for j, in j's incoming order (so that j's gather reads its
-  // entries one after the other): the force F on i (on j: minus it) and the torque on j with its
-  // sign changed, (a_j - h)/r (x_i - x_j) x F, h = delta/2 (= (a_j - h) n x F_t). Zero for a
-  // pair that was open.
+  // What the last evaluation left for each contact, in contact order (padding included, never
+  // written or read): the force F on i (on j: minus it) and the torque on j with its sign changed,
+  // (a_j - h)/r (x_i - x_j) x F, h = delta/2 (= (a_j - h) n x F_t). Zero for a pair that was
+  // open. In contact order the force loop stores them one after the other, and j's gather reads
+  // its entries through incoming_pair: at 20000 beads that ran 24% faster than storing each at
+  // its place in j's incoming order (a store to a scattered cache line per contact).
   struct Output {
     Vec3 force = Vec3::Zero();
     Vec3 partner_torque = Vec3::Zero();
   };
   std::vector<Output> output;
-  // Per contact: its entry in `output` (for padding, none: UINT32_MAX).
-  std::vector<std::uint32_t> output_of;
 
   std::size_t pair_count() const { return candidate.size(); }  // Verlet slots
   std::size_t row_count() const { return contact_end.size(); }
   std::size_t contact_list_size() const { return incoming_pair.size(); }  // without padding
+  std::size_t output_size() const { return contact_start.empty() ? 0 : contact_start.back(); }  // with padding
 };
 
 class NeighborList {

@@ -235,7 +235,7 @@ void Simulation::for_each_wall_force(WallKind kind, Visitor&& visit) const {
 template <class Visitor>
 void Simulation::for_each_pair_contact(Visitor&& visit) const {
   const PairList& pl = neighbors_.pairs();
-  if (pl.output.size() != pl.contact_list_size())
+  if (pl.output.size() != pl.output_size())
     throw std::logic_error("pair contacts measured after release_pair_results(): step first");
   const auto& x = particles_.position;
   const auto& a = particles_.radius;
@@ -246,7 +246,7 @@ void Simulation::for_each_pair_contact(Visitor&& visit) const {
       const Vec3 d = x[i] - x[j];
       const double r = d.norm();
       const double overlap = a[i] + a[j] - r;
-      const Vec3& force = pl.output[pl.output_of[k]].force;
+      const Vec3& force = pl.output[k].force;
       if (overlap <= 0.0 || force.squaredNorm() == 0.0) continue;
       visit(PairContactView{static_cast<std::uint32_t>(i), j, d / r, overlap, force});
     }
