@@ -29,6 +29,7 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   std::uint64_t first_seed = 1;
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
   bool dry_run = false, cached_only = false, report = false, force = false;
+  double rate = kParticleStepsPerCoreSecond;
   std::string d_text, mu_text;
   app.add_option("--figure", figure, "2, 3, 4, 5, claims or all")->capture_default_str();
   app.add_option("--scale", scale_name, "paper (the paper's set-up) or reduced (about an hour)")
@@ -42,6 +43,10 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   app.add_option("--mu", mu_text,
                  "only these wall frictions of Figs. 3 and 5 (e.g. 0.2,0.6; default: all)");
   app.add_flag("--dry-run", dry_run, "print the cases and their estimated CPU time, run nothing");
+  app.add_option("--rate", rate,
+                 "for --dry-run: particle-steps/s of one core of this machine (the rate dem "
+                 "prints after a run); the default is the benchmark's")
+      ->capture_default_str();
   app.add_flag("--cached-only", cached_only,
                "run no DEM case: draw the figures and claims from the cases already cached");
   app.add_option("--format", format, "markdown or json")->capture_default_str();
@@ -69,8 +74,9 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
       restrict_scale(paper_scale(scale_name),
                      d_text.empty() ? std::vector<double>{} : parse_range(d_text, 1.0, "--d"),
                      mu_text.empty() ? std::vector<double>{} : parse_range(mu_text, 0.2, "--mu"));
-  const PaperPlan plan = plan_paper(scale, figure, seeds, first_seed);
+  PaperPlan plan = plan_paper(scale, figure, seeds, first_seed, rate);
   if (dry_run) {
+    plan.cores = static_cast<int>(jobs);  // one dem per core
     std::cout << format_plan(plan, format);
     return 0;
   }

@@ -66,12 +66,6 @@ std::vector<std::string> common_sets(const PaperScale& s, const Geometry& g, std
           keys::settle_ke_threshold.set(s.ke_threshold)};
 }
 
-void finish(PaperCase& c) {
-  c.estimated_cpu_seconds = 0.0;
-  for (const StageEstimate& st : c.stages) c.estimated_cpu_seconds += st.particle_steps;
-  c.estimated_cpu_seconds /= kParticleStepsPerCoreSecond;
-}
-
 double steps(double tau) { return std::ceil(tau / kDtTau); }
 
 // What every case of a figure (or the shared packing) carries before its stages are costed.
@@ -116,7 +110,6 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
   c.spec.sets.push_back(keys::pour_batch_size.set(static_cast<std::int64_t>(batch)));
   c.spec.sets.push_back(keys::settle_max_time.set(s.batch_settle));
   c.spec.sets.push_back(keys::motion_wall.set(MovingWall::none));
-  finish(c);
   return c;
 }
 
@@ -135,7 +128,6 @@ PaperCase packing_case(const PaperScale& s, double d, std::uint64_t seed) {
   c.spec.sets = common_sets(s, g, seed, s.packing_mu_w);
   c.spec.sets.push_back(keys::settle_max_time.set(s.settle_time));
   c.spec.sets.push_back(keys::motion_wall.set(MovingWall::none));
-  finish(c);
   return c;
 }
 
@@ -159,7 +151,6 @@ PaperCase motion_case(const PaperScale& s, const std::string& figure, double mu_
   c.spec.sets.push_back(keys::motion_duration.set(duration));
   c.spec.sets.push_back(keys::relax_time.set(s.relax_time));
   if (figure == "4") c.spec.sets.push_back(keys::output_interval.set(duration / s.fig4_profiles));
-  finish(c);
   return c;
 }
 
@@ -235,10 +226,15 @@ PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters
 }
 
 PaperPlan plan_paper(const PaperScale& scale, const std::string& figure, int seeds,
-                     std::uint64_t first_seed) {
+                     std::uint64_t first_seed, double particle_steps_per_core_second) {
   if (seeds < 1)
     throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": need at least 1");
+  if (!(particle_steps_per_core_second > 0.0) || !std::isfinite(particle_steps_per_core_second))
+    throw std::invalid_argument("--rate " + shortest_text(particle_steps_per_core_second) +
+                                ": give the particle-steps per second of one core, e.g. the "
+                                "rate dem prints after a run ('stepping ... particle-steps/s')");
   PaperPlan plan;
+  plan.particle_steps_per_core_second = particle_steps_per_core_second;
   plan.scale = scale;
   plan.seeds = seeds;
   if (figure == "all" || figure == "claims")
@@ -274,7 +270,12 @@ PaperPlan plan_paper(const PaperScale& scale, const std::string& figure, int see
   }
   plan.cases = std::move(packings);
   plan.cases.insert(plan.cases.end(), cases.begin(), cases.end());
-  for (const PaperCase& c : plan.cases) plan.total_cpu_seconds += c.estimated_cpu_seconds;
+  for (PaperCase& c : plan.cases) {
+    c.estimated_cpu_seconds = 0.0;
+    for (const StageEstimate& st : c.stages) c.estimated_cpu_seconds += st.particle_steps;
+    c.estimated_cpu_seconds /= particle_steps_per_core_second;
+    plan.total_cpu_seconds += c.estimated_cpu_seconds;
+  }
   return plan;
 }
 
@@ -310,7 +311,8 @@ std::string format_plan(const PaperPlan& plan, const std::string& format) {
   const double wall = plan.total_cpu_seconds / plan.cores;
   if (format == "json") {
     out << "{\n  \"scale\": " << json_string(plan.scale.name) << ",\n  \"seeds\": " << plan.seeds
-        << ",\n  \"particle_steps_per_core_second\": " << shortest_text(kParticleStepsPerCoreSecond)
+        << ",\n  \"particle_steps_per_core_second\": "
+        << shortest_text(plan.particle_steps_per_core_second)
         << ",\n  \"cases\": [";
     for (std::size_t i = 0; i < plan.cases.size(); ++i) {
       const PaperCase& c = plan.cases[i];
@@ -333,8 +335,12 @@ std::string format_plan(const PaperPlan& plan, const std::string& format) {
   out << "# compare paper --scale " << plan.scale.name << ": " << plan.cases.size()
       << " DEM cases, " << plan.seeds << " seed(s)\n\n"
       << "Scale: " << plan.scale.rationale << ".\n\n"
-      << "CPU time estimated from " << shortest_text(kParticleStepsPerCoreSecond)
-      << " particle-steps/s per core (bench/README.md) at dt = " << shortest_text(kDtTau)
+      << "CPU time estimated from " << shortest_text(plan.particle_steps_per_core_second)
+      << " particle-steps/s per core ("
+      << (plan.particle_steps_per_core_second == kParticleStepsPerCoreSecond
+              ? "bench/README.md; --rate for this machine's"
+              : "--rate")
+      << ") at dt = " << shortest_text(kDtTau)
       << " tau of each bead; a settle that reaches its threshold early costs less.\n\n"
       << "| figure | mu_w | d | seed | beads | stages | estimated CPU |\n"
       << "|---|---|---|---|---|---|---|\n";

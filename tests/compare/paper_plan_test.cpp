@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "siloscope/compare/job_runner.hpp"
@@ -172,4 +173,43 @@ TEST(PaperPlan, DryRunJsonThroughTheCli) {
       {sc::testing::compare_executable(), "paper", "--figure", "7", "--dry-run", "--dem", "false"});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err.rfind("compare: error: --figure '7'", 0), 0u) << bad.err;
+}
+
+TEST(PaperPlan, RateSetsTheEstimate) {
+  const sc::PaperScale s = sc::paper_scale("paper");
+  const sc::PaperPlan reference = sc::plan_paper(s, "5", 2);
+  const sc::PaperPlan slower = sc::plan_paper(s, "5", 2, 1, sc::kParticleStepsPerCoreSecond / 2);
+  ASSERT_EQ(reference.cases.size(), slower.cases.size());
+  for (std::size_t i = 0; i < reference.cases.size(); ++i) {
+    double particle_steps = 0.0;
+    for (const sc::StageEstimate& st : slower.cases[i].stages) particle_steps += st.particle_steps;
+    EXPECT_DOUBLE_EQ(slower.cases[i].estimated_cpu_seconds,
+                     particle_steps / (sc::kParticleStepsPerCoreSecond / 2));
+    EXPECT_DOUBLE_EQ(slower.cases[i].estimated_cpu_seconds,
+                     2 * reference.cases[i].estimated_cpu_seconds);
+  }
+  EXPECT_DOUBLE_EQ(slower.total_cpu_seconds, 2 * reference.total_cpu_seconds);
+  for (double bad : {0.0, -1e7, std::nan(""), HUGE_VAL}) {
+    try {
+      sc::plan_paper(s, "5", 2, 1, bad);
+      ADD_FAILURE() << "rate " << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--rate ", 0), 0u) << e.what();
+    }
+  }
+  // Through the CLI: the rate and the core count (--jobs) reach the printed plan.
+  const sc::CommandOutput out = sc::capture(
+      {sc::testing::compare_executable(), "paper", "--figure", "5", "--seeds", "2", "--dry-run",
+       "--format", "json", "--rate", "6.35e6", "--jobs", "4", "--dem", "false"});
+  ASSERT_EQ(out.exit_code, 0) << out.err;
+  EXPECT_NE(out.out.find("\"particle_steps_per_core_second\": 6350000"), std::string::npos)
+      << out.out.substr(0, 300);
+  EXPECT_NE(out.out.find("\"cores\": 4"), std::string::npos);
+  const sc::CommandOutput md =
+      sc::capture({sc::testing::compare_executable(), "paper", "--figure", "5", "--seeds", "2",
+                   "--dry-run", "--rate", "6.35e6", "--dem", "false"});
+  ASSERT_EQ(md.exit_code, 0) << md.err;
+  EXPECT_NE(md.out.find("CPU time estimated from 6350000 particle-steps/s per core (--rate)"),
+            std::string::npos)
+      << md.out.substr(0, 600);
 }

@@ -50,7 +50,8 @@ PaperScale paper_scale(const std::string& name);
 PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters,
                           const std::vector<double>& mu_w);
 
-// The engine's measured speed (bench/README.md: 1.27e7 particle-steps/s per core at 20000 beads).
+// The engine's measured speed assumed by default (bench/README.md: 1.27e7 particle-steps/s per
+// core at 20000 beads on an AVX-512 core); a dry run takes another machine's (--rate).
 inline constexpr double kParticleStepsPerCoreSecond = 1.27e7;
 inline constexpr double kDtTau = 1e-4;  // the `paper` preset's dt, in each bead's tau
 
@@ -79,13 +80,17 @@ struct PaperPlan {
   int seeds = 0;
   std::vector<PaperCase> cases;  // packings first
   double total_cpu_seconds = 0.0;
+  double particle_steps_per_core_second = kParticleStepsPerCoreSecond;  // the estimates' speed
   int cores = 2;  // for the wall-time line
 };
 
 // figure: "2", "3", "4", "5", "claims" or "all" (claims and all plan every figure). Throws
-// std::invalid_argument for another figure, seeds < 1, or an R/d below 1.5.
+// std::invalid_argument for another figure, seeds < 1, an R/d below 1.5, or a speed that is not
+// a positive number (naming --rate). Each case's CPU time is its particle-steps over
+// `particle_steps_per_core_second`.
 PaperPlan plan_paper(const PaperScale& scale, const std::string& figure, int seeds,
-                     std::uint64_t first_seed = 1);
+                     std::uint64_t first_seed = 1,
+                     double particle_steps_per_core_second = kParticleStepsPerCoreSecond);
 
 // The beads of a case of bead size d (fixed unit) in the scale's silo.
 long paper_particle_count(const PaperScale& scale, double d);
