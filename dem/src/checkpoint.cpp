@@ -193,10 +193,8 @@ Protocol resume_protocol(const std::string& checkpoint_path) {
   std::vector<std::size_t> batch_samples;
   for (std::int64_t k : f.read_ints("/checkpoint/batch_samples")) batch_samples.push_back(static_cast<std::size_t>(k));
 
-  // A resumed protocol must not pour again from its packing: it continues where it was.
-  Scenario fresh = scenario;
-  fresh.initial_packing.clear();
-  Protocol protocol(fresh);
+  // A resumed protocol does not start from its packing again: it continues where it was.
+  Protocol protocol(scenario, ProtocolStart::kResumed);
   std::vector<StageRecord> stages;
   for (std::size_t k = 0; k < run.stage_names.size(); ++k)
     stages.push_back({run.stage_names[k], run.stage_end_steps[k], 0.0, run.stage_ended_by.at(k)});

@@ -57,11 +57,11 @@ void require_packing_matches(const Scenario& s, const SimulationState& state) {
 }
 }  // namespace
 
-Protocol::Protocol(const Scenario& scenario)
+Protocol::Protocol(const Scenario& scenario, ProtocolStart start)
     : scenario_(fitting_in_memory(scenario)),
       sim_(scenario.simulation_settings()),
       pourer_(scenario) {
-  if (!scenario_.initial_packing.empty()) {
+  if (start == ProtocolStart::kFresh && !scenario_.initial_packing.empty()) {
     // Start from the final state of an earlier run: its beads, contacts and histories, with this
     // scenario's friction and walls at rest (the paper's series start from one packing).
     SimulationState state = read_final_state(scenario_.initial_packing);

@@ -236,7 +236,28 @@ TEST(Restart, RunStartsFromAnotherRunsPacking) {
   next.run();
   EXPECT_EQ(next.stages().back().name, "relax");
   EXPECT_DOUBLE_EQ(next.simulation().wall(WallKind::kCylinder).mu, 0.9);
-  std::filesystem::remove(packing);
+
+  // Interrupted during its motion and resumed: the same end, and its run file records the same
+  // scenario, packing included (a case cache checks a run file's scenario against its case's).
+  const Scenario from_packing = tiny({"initial.packing=" + packing, "walls.mu_cylinder=0.9"});
+  const std::string checkpoint = temp_path("packing_checkpoint");
+  Protocol first(from_packing);
+  first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
+  first.set_stop_time(next.stages().at(1).end_time + 0.5);
+  EXPECT_THROW(first.run(), Interrupted);
+  Protocol resumed = resume_protocol(checkpoint);
+  EXPECT_EQ(resumed.scenario().initial_packing, packing);
+  EXPECT_EQ(resumed.stages().at(0).ended_by, next.stages().at(0).ended_by);
+  resumed.run();
+  const std::string whole_file = temp_path("packing_whole"), resumed_file = temp_path("packing_resumed");
+  write_run_file(whole_file, next, true);
+  write_run_file(resumed_file, resumed, true);
+  EXPECT_EQ(read_run_file(resumed_file).scenario_toml, read_run_file(whole_file).scenario_toml);
+  const Particles& a = next.simulation().particles();
+  const Particles& b = resumed.simulation().particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a.position[i], b.position[i]) << i;
+  for (const std::string& f : {checkpoint, whole_file, resumed_file, packing}) std::filesystem::remove(f);
 }
 
 TEST(Restart, OutputIsNeverOverwrittenWithoutForce) {

@@ -127,10 +127,15 @@ struct ProtocolPosition {
   std::int64_t batch_start_step = -1;
 };
 
+// How a protocol begins: afresh (from initial.packing when it is set), or to be restored from a
+// checkpoint (resume_protocol), which reads no packing but keeps the scenario as it was, so that
+// the resumed run's file records the same scenario as an uninterrupted one.
+enum class ProtocolStart { kFresh, kResumed };
+
 class Protocol {
  public:
   // A fresh run; with initial.packing set it starts from that run file's final state.
-  explicit Protocol(const Scenario& scenario);
+  explicit Protocol(const Scenario& scenario, ProtocolStart start = ProtocolStart::kFresh);
 
   void run(const ProgressCallback& progress = {});
 
