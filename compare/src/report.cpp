@@ -29,6 +29,14 @@ std::string with_error(double v, double e, int decimals) {
   return fixed(v, decimals) + " ± " + (std::isfinite(e) ? fixed(e, decimals) : "?");
 }
 
+// A fitted parameter with the fit's error; an error beyond the value itself says that the fit
+// does not determine it (a flat direction of chi2, whose covariance is not an error bar).
+std::string fitted_with_error(double v, double e, int decimals) {
+  if (std::isfinite(e) && std::isfinite(v) && e > std::abs(v))
+    return fixed(v, decimals) + " (not determined)";
+  return with_error(v, e, decimals);
+}
+
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
   char buffer[64];
@@ -204,7 +212,9 @@ std::vector<std::string> context_lines(const std::vector<PointResult>& rows,
                   "k = R/(2 mu_w l); k meas = median sigma_rr/sigma_zz at the wall; f wall = median "
                   "|tau_rz|/(mu_w sigma_rr) at the wall (Janssen: 1; fitted k ~ f k meas); "
                   "M in units of the d = 1 bead mass; sigma_sat = rho g l (m g/d^2 of the d = 1 bead), from "
-                  "the apparent-mass fit ('(l > column)': not saturated, l beyond the fitted depth); Coulomb wall/pair = share of cylinder / particle-particle "
+                  "the apparent-mass fit ('(l > column)': not saturated, l beyond the fitted depth); "
+                  "a '(not determined)': the Vanel-Clement fit's error on a exceeds a (the fit hardly "
+                  "depends on it; 'a (d)' gives the seeds' bootstrap interval); Coulomb wall/pair = share of cylinder / particle-particle "
                   "contacts with |F_t| >= (1 - 1e-3) mu |F_n|; errors are standard errors over seeds; [low, high] are bootstrap intervals; r1 = lag-1 "
                   "autocorrelation of Janssen's normalised residuals (structured above -1/n + "
                   "1.645/sqrt(n))");
@@ -320,7 +330,7 @@ std::vector<TextTable> table_cells(const std::vector<PointResult>& points) {
     values.rows.push_back(
         {general(r.mu_w), general(r.d), general(r.r_over_d),
          with_error(r.l_over_r, r.l_over_r_err, 2), with_error(r.k, r.k_err, 2),
-         with_error(r.a, r.a_err, 1), general(r.chi2_vc), interval_text(r.vc_dev, 100, 1, "%"),
+         fitted_with_error(r.a, r.a_err, 1), general(r.chi2_vc), interval_text(r.vc_dev, 100, 1, "%"),
          fixed(r.k_jaky, 2), fixed(r.k_rankine, 2),
          std::isnan(r.k_walker) ? "n/a" : fixed(r.k_walker, 2), fixed(r.k_meas, 2),
          with_error(r.m_app / r.m_fill, r.m_app_err / r.m_fill, 3),

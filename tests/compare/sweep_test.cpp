@@ -103,6 +103,16 @@ TEST_F(TinySweep, EnsembleFitsAndOutputs) {
                      "deviation_rms_high,"),
             std::string::npos)
       << csv;
+  // A Vanel-Clement a whose fit error exceeds it is shown as not determined, not as a +- bar.
+  std::vector<sc::PointResult> flat = rows;
+  flat[0].analysis.a = 3.0;
+  flat[0].analysis.a_error = 30.0;
+  const std::string undetermined = sc::format_table(flat, context, sc::Format::markdown);
+  EXPECT_NE(undetermined.find("| 3.0 (not determined) |"), std::string::npos) << undetermined;
+  flat[0].analysis.a_error = 0.4;
+  const std::string determined = sc::format_table(flat, context, sc::Format::markdown);
+  EXPECT_NE(determined.find("| 3.0 ± 0.4 |"), std::string::npos) << determined;
+  EXPECT_EQ(determined.find("3.0 (not determined)"), std::string::npos);
   const sc::OutputFiles files = sc::write_outputs(*dir_ / "out", rows, context, true, "gnuplot");
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "summary.h5"));
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "table.json"));
