@@ -274,7 +274,7 @@ void NeighborList::build_incoming() {
   const std::size_t total = pl.incoming_start[n];
   reassign(pl.incoming_pair, total, 0u);
   // The results start at zero (an open pair's); the next evaluation writes them all.
-  reassign(pl.output, pl.contact_start[n], PairList::Output{});
+  reassign(pl.output, pl.output_size(), PairList::Output{});
   std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
