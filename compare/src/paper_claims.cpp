@@ -117,6 +117,27 @@ SeedMean difference(const SeedMean& a, const SeedMean& b) {
   return {a.mean - b.mean, std::hypot(a.se, b.se), std::min(a.n, b.n)};
 }
 
+BatchRest batch_rest(const std::vector<std::int64_t>& batch_step,
+                     const std::vector<double>& batch_filling_mass,
+                     const std::vector<double>& batch_apparent_mass,
+                     const std::vector<std::int64_t>& sample_step,
+                     const std::vector<double>& kinetic_energy_per_bead, double ke_threshold) {
+  BatchRest rest;
+  const std::size_t n = std::min(batch_filling_mass.size(), batch_apparent_mass.size());
+  rest.batches = n;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (batch_filling_mass[b] > 0.0)
+      rest.peak_ratio = std::max(rest.peak_ratio, batch_apparent_mass[b] / batch_filling_mass[b]);
+    if (b >= batch_step.size()) continue;
+    const auto sample = std::find(sample_step.begin(), sample_step.end(), batch_step[b]);
+    const auto k = static_cast<std::size_t>(sample - sample_step.begin());
+    if (sample != sample_step.end() && k < kinetic_energy_per_bead.size() &&
+        kinetic_energy_per_bead[k] < ke_threshold)
+      ++rest.at_rest;
+  }
+  return rest;
+}
+
 ClaimResult judge_saturation(const std::vector<BatchCurve>& curves) {
   ClaimResult r{1,
                 "M_app grows like the hydrostatic weight for small fills, then saturates (Fig. 2)",

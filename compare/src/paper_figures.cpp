@@ -108,14 +108,15 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
   std::ostringstream rows;
   rows << "| mu_w | d | R/d | beads | seeds | M_fill | M_app | M_app/M_fill | first batch "
           "M_app/M_fill "
-          "| late dM_app/dM_fill (last quarter) | Janssen l/R (M_app fit) "
-          "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "| late dM_app/dM_fill (last quarter) | peak M_app/M_fill (batches) | batches at rest "
+          "| Janssen l/R (M_app fit) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string plot;
   int block = 0;
   for (const Point& p : points) {
     const double mass = p.d * p.d * p.d;  // a bead of diameter d in d = 1 bead masses
     std::vector<std::vector<double>> fill, app;
-    std::vector<double> first, last, final_ratio;
+    std::vector<double> first, last, final_ratio, peak;
+    std::size_t at_rest = 0, batches = 0, batches_with_steps = 0;
     std::vector<dem::RunData> runs;
     std::vector<std::string> paths;
     for (std::size_t i : p.cases) {
@@ -123,6 +124,13 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
       runs.push_back(read_run(paths.back()));
       const dem::RunData& r = runs.back();
       if (r.batch_filling_mass.size() < 2) continue;
+      const BatchRest rest =
+          batch_rest(r.batch_step, r.batch_filling_mass, r.batch_apparent_mass, r.sample_step,
+                     r.kinetic_energy_per_bead, run.plan.scale.ke_threshold);
+      peak.push_back(rest.peak_ratio);
+      at_rest += rest.at_rest;
+      batches += rest.batches;
+      if (!r.batch_step.empty()) batches_with_steps += rest.batches;
       fill.push_back(r.batch_filling_mass);
       app.push_back(r.batch_apparent_mass);
       const std::size_t s = r.last_sample_of(kSettle);
@@ -166,9 +174,14 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
       if (a.apparent_mass && a.apparent_mass_source == "batch filling") {
         for (const FittedParameter& q : a.apparent_mass->parameters)
           if (q.name == "l") {
-            char t[64];
-            std::snprintf(t, sizeof t, "%.2f +- %.2f", q.value / a.ensemble.radius,
-                          q.uncertainty / a.ensemble.radius);
+            char t[96];
+            // A fit that ends on its bound (a curve that never saturates) has no error bar.
+            if (q.at_bound || !std::isfinite(q.uncertainty))
+              std::snprintf(t, sizeof t, "%.0f (at the fit's bound: not determined)",
+                            q.value / a.ensemble.radius);
+            else
+              std::snprintf(t, sizeof t, "%.2f +- %.2f", q.value / a.ensemble.radius,
+                            q.uncertainty / a.ensemble.radius);
             l_text = t;
           }
         fit_fill = a.curve_m_fill;
@@ -199,17 +212,28 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
       ma_final.push_back(app[s].back() * mass);
     }
     const SeedMean mf = seed_mean(mf_final), ma = seed_mean(ma_final);
+    const SeedMean peak_ratio = seed_mean(peak);
+    // (Run files written before the batches' steps were recorded cannot tell.)
+    const std::string rest_text = batches_with_steps == batches && batches > 0
+                                      ? std::to_string(at_rest) + " of " + std::to_string(batches)
+                                      : "-";
     rows << "| " << g(p.mu_w) << " | " << g(p.d) << " | " << g(r0.silo_radius) << " | "
          << r0.particle_count.back() << " | " << fill.size() << " | " << g(mf.mean) << " | "
          << g(ma.mean) << " +- " << g(ma.se) << " | " << f3(curve.final_ratio.mean) << " +- "
          << f3(curve.final_ratio.se) << " | " << f3(curve.first_ratio.mean) << " +- "
          << f3(curve.first_ratio.se) << " | " << f3(curve.last_slope.mean) << " +- "
-         << f3(curve.last_slope.se) << " | " << l_text << " |\n";
+         << f3(curve.last_slope.se) << " | " << f3(peak_ratio.mean) << " +- "
+         << f3(peak_ratio.se) << " | " << rest_text << " | " << l_text << " |\n";
   }
   table << ran_line(run, figure, done) << "\n"
         << "Masses in units of the d = 1 bead's mass (beads of diameter d weigh d^3 of it); "
            "errors are standard errors over seeds; the Janssen apparent-mass fit M_app = rho pi "
-           "R^2 l (1 - exp(-M_fill / (rho pi R^2 l))) with l free, as compare's sweeps fit it.\n\n"
+           "R^2 l (1 - exp(-M_fill / (rho pi R^2 l))) with l free, as compare's sweeps fit it. "
+           "A batch is sampled when it has come to rest (kinetic energy per bead below "
+        << g(run.plan.scale.ke_threshold)
+        << " m g d) or its time budget is spent; 'batches at rest' counts the former over all "
+           "seeds, the others were sampled while the column still moved. A peak M_app/M_fill above "
+           "1 is an overshoot: the wall pulls the column down.\n\n"
         << rows.str();
   write_text(dir / "table.md", table.str());
   write_text(dir / "curves.dat", data.str());

@@ -92,6 +92,8 @@ RunData read_run_file(const std::string& path) {
   if (f.exists("/observables/batch_filling/filling_mass")) {
     r.batch_filling_mass = f.read_doubles("/observables/batch_filling/filling_mass");
     r.batch_apparent_mass = f.read_doubles("/observables/batch_filling/apparent_mass");
+    if (f.exists("/observables/batch_filling/step"))
+      r.batch_step = f.read_ints("/observables/batch_filling/step");
   }
   r.floor_stress_force = f.read_doubles("/observables/floor_stress_force/value");
   r.floor_stress_profile = f.read_doubles("/observables/floor_stress_profile/value");

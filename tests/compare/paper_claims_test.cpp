@@ -134,3 +134,26 @@ TEST(PaperClaims, CoulombSharesEachVerdict) {
   EXPECT_EQ(sc::judge_coulomb_shares(sm(0.3, 0, 1), sm(0.01, 0, 1), before, before).verdict,
             "undecided");
 }
+
+// Batch samples: at rest when the sample at the batch's step has its kinetic energy below the
+// threshold; the peak ratio is the largest M_app/M_fill among the batches.
+TEST(PaperClaims, BatchSamplesAtRestAndTheOvershoot) {
+  const std::vector<std::int64_t> samples{100, 200, 300, 400, 500};
+  const std::vector<double> ke{1e-2, 4e-6, 3e-3, 9e-6, 2e-6};
+  // Batches sampled at steps 200 (at rest), 300 (moving), 500 (at rest); M_app/M_fill 0.9, 1.2, 0.6.
+  const sc::BatchRest rest =
+      sc::batch_rest({200, 300, 500}, {10, 20, 30}, {9, 24, 18}, samples, ke, 1e-5);
+  EXPECT_EQ(rest.batches, 3u);
+  EXPECT_EQ(rest.at_rest, 2u);
+  EXPECT_DOUBLE_EQ(rest.peak_ratio, 1.2);
+  // A lower threshold leaves only the quietest; a batch step without a sample is not at rest.
+  EXPECT_EQ(sc::batch_rest({200, 300, 500}, {10, 20, 30}, {9, 24, 18}, samples, ke, 3e-6).at_rest,
+            1u);
+  EXPECT_EQ(sc::batch_rest({250, 300, 500}, {10, 20, 30}, {9, 24, 18}, samples, ke, 1e-5).at_rest,
+            1u);
+  // Without recorded steps (older run files) none is counted, but the peak still is.
+  const sc::BatchRest old = sc::batch_rest({}, {10, 20}, {9, 8}, samples, ke, 1e-5);
+  EXPECT_EQ(old.at_rest, 0u);
+  EXPECT_EQ(old.batches, 2u);
+  EXPECT_DOUBLE_EQ(old.peak_ratio, 0.9);
+}

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -246,6 +247,21 @@ TEST(BatchFilling, ApparentMassCurveIsFittedFromTheBatches) {
   EXPECT_EQ(c.apparent_mass_source, "batch filling");
   ASSERT_TRUE(c.apparent_mass.has_value());
   EXPECT_EQ(c.apparent_mass->goodness.points, 4u);
+  // The run file records the step of each batch's sample, so that its kinetic energy is known.
+  std::size_t run_files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.path().filename() != "run.h5") continue;
+    ++run_files;
+    const siloscope::dem::RunData r = sc::read_run(entry.path().string());
+    ASSERT_EQ(r.batch_step.size(), 4u);
+    for (std::size_t b = 0; b < r.batch_step.size(); ++b) {
+      if (b > 0) EXPECT_GT(r.batch_step[b], r.batch_step[b - 1]);
+      const auto at = std::find(r.sample_step.begin(), r.sample_step.end(), r.batch_step[b]);
+      ASSERT_NE(at, r.sample_step.end()) << "batch " << b << " has no sample";
+      EXPECT_EQ(r.apparent_mass[at - r.sample_step.begin()], r.batch_apparent_mass[b]);
+    }
+  }
+  EXPECT_EQ(run_files, 1u);
   fs::remove_all(dir);
 }
 

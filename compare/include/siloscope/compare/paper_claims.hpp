@@ -4,6 +4,7 @@
 // +- t_{n-1} se, lies on one side; otherwise the claim is undecided.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,21 @@ struct BatchCurve {
   double value = 0.0;  // the curve's d (Fig. 2) or mu_w (Fig. 3): claims 2 and 3 order by it
 };
 ClaimResult judge_saturation(const std::vector<BatchCurve>& curves);
+
+// The batch samples of one batch-filling run (Figs. 2 and 3): how many were taken at rest (the
+// kinetic energy per bead of the sample at the batch's step below ke_threshold; the others ran
+// out of the batch's time budget while the column still moved), and the largest M_app/M_fill
+// among them (above 1: the wall pulls the column down, an overshoot of the hydrostatic weight).
+// A batch whose step has no sample is not counted at rest.
+struct BatchRest {
+  std::size_t at_rest = 0, batches = 0;
+  double peak_ratio = 0.0;
+};
+BatchRest batch_rest(const std::vector<std::int64_t>& batch_step,
+                     const std::vector<double>& batch_filling_mass,
+                     const std::vector<double>& batch_apparent_mass,
+                     const std::vector<std::int64_t>& sample_step,
+                     const std::vector<double>& kinetic_energy_per_bead, double ke_threshold);
 
 // Claim 2 (Fig. 2): larger beads, larger M_app/M_fill at full fill: the largest bead's final
 // ratio minus the smallest's (curves in any order: they are sorted by value).

@@ -39,6 +39,7 @@ struct RunData {
   std::vector<double> floor_coulomb_share, momentum_residual, floor_stress_force,
       floor_stress_profile;
   std::vector<double> batch_filling_mass, batch_apparent_mass;  // batch filling, if any
+  std::vector<std::int64_t> batch_step;  // the step each batch was sampled at (its sample's)
   double silo_radius = 0.0;
   double mu_cylinder = 0.0;
   double diameter = 1.0;
