@@ -116,7 +116,8 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
     const double mass = p.d * p.d * p.d;  // a bead of diameter d in d = 1 bead masses
     std::vector<std::vector<double>> fill, app;
     std::vector<double> first, last, final_ratio, peak;
-    std::size_t at_rest = 0, batches = 0, batches_with_steps = 0;
+    std::size_t at_rest = 0, batches = 0;
+    bool steps_recorded = true;  // run files written before the batches' steps were cannot tell
     std::vector<dem::RunData> runs;
     std::vector<std::string> paths;
     for (std::size_t i : p.cases) {
@@ -130,7 +131,7 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
       peak.push_back(rest.peak_ratio);
       at_rest += rest.at_rest;
       batches += rest.batches;
-      if (!r.batch_step.empty()) batches_with_steps += rest.batches;
+      steps_recorded = steps_recorded && !r.batch_step.empty();
       fill.push_back(r.batch_filling_mass);
       app.push_back(r.batch_apparent_mass);
       const std::size_t s = r.last_sample_of(kSettle);
@@ -213,8 +214,7 @@ std::string batch_figure(const PaperRun& run, const std::string& figure, const f
     }
     const SeedMean mf = seed_mean(mf_final), ma = seed_mean(ma_final);
     const SeedMean peak_ratio = seed_mean(peak);
-    // (Run files written before the batches' steps were recorded cannot tell.)
-    const std::string rest_text = batches_with_steps == batches && batches > 0
+    const std::string rest_text = steps_recorded && batches > 0
                                       ? std::to_string(at_rest) + " of " + std::to_string(batches)
                                       : "-";
     rows << "| " << g(p.mu_w) << " | " << g(p.d) << " | " << g(r0.silo_radius) << " | "
