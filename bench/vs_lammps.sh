@@ -203,8 +203,9 @@ run_lammps() {  # ranks rundir datafile nsteps R VW final(1: write the final dum
 # dt = 1e-4, `landry`, mu = mu_w = 0.5 (bench/silo_bench.toml) as LAMMPS.
 # motion: one settle step, then nsteps of the cylinder sliding up; settle and pour: nsteps of
 # the settle stage with walls at rest (ke_threshold tiny: it must not end early).
-# The rate is the stepping loop's own (not start-up/IO, not the sampling of observables), as
-# LAMMPS's "Loop time" is.
+# The rate is the stepping loop's own, as LAMMPS's "Loop time" is: not start-up or I/O, not the
+# sampling of observables, and not the set-up before the first step (the first neighbour list,
+# spatial sort and forces), which LAMMPS does in its run's setup, outside "Loop time".
 run_siloscope() {  # threads rundir packing.h5 nsteps stage N R
   local t="$1" d="$2" packing="$3" nsteps="$4" stage="$5" n="$6" R="$7"
   local dem="$ROOT/build/bin/dem" toml="$ROOT/bench/silo_bench.toml"

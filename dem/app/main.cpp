@@ -101,10 +101,14 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
   const double steps = double(sim.step_index() - first_step);
   std::printf("dem: %.0f steps in %.1f s wall, %.3g particle-steps/s\n", steps, wall,
               steps * sim.particles().size() / wall);
-  // Without sampling, frames and checkpoints: the rate to set beside another code's loop time.
-  const double output = protocol.output_seconds();
-  std::printf("dem: stepping %.1f s (%.1f s measuring and writing), %.3g particle-steps/s\n",
-              wall - output, output, steps * sim.particles().size() / std::max(wall - output, 1e-9));
+  // Without sampling, frames, checkpoints and the set-up before the first step (the first
+  // neighbour list and forces): the rate to set beside another code's loop time, which leaves out
+  // the same set-up (LAMMPS's "Loop time").
+  const double output = protocol.output_seconds(), setup = sim.setup_seconds();
+  const double stepping = wall - output - setup;
+  std::printf("dem: stepping %.1f s (%.1f s measuring and writing, %.1f s setting up the first "
+              "neighbour list and forces), %.3g particle-steps/s\n",
+              stepping, output, setup, steps * sim.particles().size() / std::max(stepping, 1e-9));
   std::printf("dem: final mean kinetic energy per bead %.3g m g d\n", last.kinetic_energy_per_bead);
   std::printf("dem: apparent mass %.1f m of filling mass %.1f m: M_app/M_fill = %.4f\n",
               last.apparent_mass, last.filling_mass, last.apparent_mass / last.filling_mass);

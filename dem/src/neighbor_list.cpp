@@ -168,20 +168,31 @@ void NeighborList::build(const Particles& particles, double skin,
     }
   };
 
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    visit(i, [&](std::uint32_t) { ++count; });
-    next.row_start[i + 1] = count;
+  // One visit of the cells per bead: each chunk of rows collects its rows' partners (each row
+  // sorted by j) in its own buffer; then the rows are laid out and the buffers copied into place.
+  // Each row is written by one thread, so the list is the same for any team (and the same as
+  // counting first and filling after, which visited every bead's cells twice).
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<std::vector<std::uint32_t>> found(chunks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::vector<std::uint32_t>& partners = found[c];
+    const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
+    partners.reserve(8 * (last - first));  // a dense packing's half list has about 7 per bead
+    for (std::size_t i = first; i < last; ++i) {
+      const std::size_t row_first = partners.size();
+      visit(i, [&](std::uint32_t j) { partners.push_back(j); });
+      std::sort(partners.begin() + static_cast<std::ptrdiff_t>(row_first), partners.end());
+      next.row_start[i + 1] = static_cast<std::uint32_t>(partners.size() - row_first);
+    }
   }
   for (std::size_t i = 0; i < n; ++i) next.row_start[i + 1] += next.row_start[i];
-  const std::size_t total = next.row_start[n];
-  next.candidate.resize(total);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = next.row_start[i];
-    visit(i, [&](std::uint32_t j) { next.candidate[k++] = j; });
-    std::sort(next.candidate.begin() + next.row_start[i], next.candidate.begin() + next.row_start[i + 1]);
+  next.candidate.resize(next.row_start[n]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::copy(found[c].begin(), found[c].end(), next.candidate.begin() + next.row_start[c * kChunk]);
+    std::vector<std::uint32_t>().swap(found[c]);
   }
   pairs_ = std::move(next);
   ++rebuilds_;

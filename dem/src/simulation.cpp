@@ -151,7 +151,14 @@ void Simulation::release_pair_results() {
 }
 
 void Simulation::step() {
-  if (!forces_valid_) compute_forces();
+  if (!stepped_) {
+    const double started = omp_get_wtime();
+    if (!forces_valid_) compute_forces();
+    setup_seconds_ = omp_get_wtime() - started;
+    stepped_ = true;
+  } else if (!forces_valid_) {
+    compute_forces();  // beads were added (a pour's insertion): part of the stepping
+  }
   const std::size_t n = particles_.size();
   const double dt = settings_.dt;
   const double half = 0.5 * dt;

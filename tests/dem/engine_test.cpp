@@ -70,6 +70,55 @@ TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
   EXPECT_LT(contacts.size(), listed.size());
 }
 
+// The Verlet list of a dense random box of beads against all N^2/2 pairs: each row exactly the
+// partners j > i closer than a_i + a_j + skin, ascending, and the same list on 1 and 2 threads.
+// 3000 beads: the build works in chunks of rows, and this spans several.
+TEST(NeighborList, RowsAreExactlyThePairsWithinTheSkinOnAnyTeam) {
+  Particles p;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int k = 0; k < 3000; ++k)
+    p.add(Vec3(12 * u(rng), 12 * u(rng), 12 * u(rng)), Vec3::Zero(), 0.4 + 0.2 * u(rng), 1.0, k);
+  const double skin = 0.3;
+  std::vector<std::vector<std::uint32_t>> expected(p.size());
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j)
+      if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j] + skin) expected[i].push_back(j);
+  std::vector<std::uint32_t> first_team;
+  const int team = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    NeighborList list;
+    list.rebuild(p, skin, nullptr);
+    const PairList& pl = list.pairs();
+    ASSERT_EQ(pl.row_start.size(), p.size() + 1);
+    std::size_t rows_with_pairs = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::vector<std::uint32_t> row(pl.candidate.begin() + pl.row_start[i],
+                                           pl.candidate.begin() + pl.row_start[i + 1]);
+      ASSERT_EQ(row, expected[i]) << "row " << i << " on " << threads << " threads";
+      rows_with_pairs += row.empty() ? 0 : 1;
+    }
+    EXPECT_GT(rows_with_pairs, p.size() / 2);
+    if (threads == 1) first_team = pl.candidate;
+    else EXPECT_EQ(pl.candidate, first_team);
+  }
+  omp_set_num_threads(team);
+}
+
+// The set-up a rate leaves out (the first list and forces) is timed by the first step only; a
+// pour's later evaluations after an insertion are stepping.
+TEST(Simulation, TimesItsSetUpOnceAtTheFirstStep) {
+  Simulation sim = cloud(300, 0.3, 0);
+  EXPECT_EQ(sim.setup_seconds(), 0.0);
+  sim.run(1);
+  const double setup = sim.setup_seconds();
+  EXPECT_GT(setup, 0.0);
+  sim.add_particle(Vec3(0, 0, 60), Vec3::Zero(), 0.5, 1.0);
+  sim.run(5);
+  EXPECT_EQ(sim.setup_seconds(), setup);
+}
+
 // The contact list only skips pairs that cannot touch before it is selected again, so how
 // tight it is changes no bit: here beads fall ~9 d/tau onto the floor and each other, and the
 // tight list (skin 0.3/64) is selected again every few steps, the loose one (the whole skin)

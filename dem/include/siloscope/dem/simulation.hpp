@@ -113,6 +113,10 @@ class Simulation {
   std::int64_t rebuild_count() const { return static_cast<std::int64_t>(neighbors_.rebuild_count()); }
   // How often the contact list was selected again between rebuilds (diagnostics).
   std::int64_t contact_selection_count() const { return contact_selections_; }
+  // Wall time of the force evaluation before this object's first step: the neighbour list from
+  // scratch (with its spatial sort), the wall lists and the first forces. It is what LAMMPS does in
+  // a run's set-up, outside its "Loop time"; a diagnostic, not part of the state.
+  double setup_seconds() const { return setup_seconds_; }
 
   SimulationState state() const;
   // Continues from `state`; the walls' friction stays that of this simulation's settings.
@@ -201,6 +205,8 @@ class Simulation {
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
   bool forces_valid_ = false;
+  bool stepped_ = false;  // setup_seconds_ is measured (by the first step)
+  double setup_seconds_ = 0.0;
   // Per-thread scratch of the force loop, kept across steps so that a step allocates nothing.
   // A cache line of its own each: a thread writes its batch's count with every contact, and a
   // neighbour's fields on the same line would bounce between the cores.
