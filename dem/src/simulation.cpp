@@ -212,6 +212,27 @@ void Simulation::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
 }
 
+void Simulation::fall_freely(std::size_t first, std::int64_t steps) {
+  if (first > particles_.size())
+    throw std::logic_error("fall_freely: first bead beyond the bead count");
+  if (steps <= 0) return;
+  for (const Wall& wall : settings_.walls)
+    if (wall.enabled && wall.velocity != Vec3::Zero())
+      throw std::logic_error("fall_freely: a wall moves; the held beads would not be at rest with it");
+  const double fall_time = static_cast<double>(steps) * settings_.dt;
+  const Vec3 g = settings_.gravity;
+  for (std::size_t i = first; i < particles_.size(); ++i) {
+    particles_.position[i] += fall_time * particles_.velocity[i] + 0.5 * fall_time * fall_time * g;
+    particles_.velocity[i] += fall_time * g;
+  }
+  // The clock as step() keeps it (one dt at a time), so that the times of later samples are those
+  // of a run that stepped through.
+  for (std::int64_t s = 0; s < steps; ++s) time_ += settings_.dt;
+  step_ += steps;
+  free_fall_steps_ += steps;
+  needs_rebuild_ = true;
+}
+
 void Simulation::check_finite() const {
   const auto& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -70,6 +70,14 @@ class Simulation {
 
   void step();
   void run(std::int64_t steps);
+  // Advances the clock by `steps` steps in which beads [first, n) fall freely and the others are
+  // held where they are, with their velocities: the moved beads in closed form, x += v T + g T^2/2
+  // and v += g T for T = steps dt, which is what velocity Verlet gives under a constant force (to
+  // round-off). For a batch just poured above a column (pour.skip_free_fall): the caller makes sure
+  // that none of the moved beads touches anything on the way. The forces stay those of the last
+  // evaluation (nothing touching changed) and the lists are built again before the next step.
+  // Throws std::logic_error if `first` exceeds the bead count or an enabled wall moves.
+  void fall_freely(std::size_t first, std::int64_t steps);
 
   const SimulationSettings& settings() const { return settings_; }
   // The instruction set of the pair kernel (default_kernel_isa(): fixed at construction).
@@ -117,6 +125,9 @@ class Simulation {
   // scratch (with its spatial sort), the wall lists and the first forces. It is what LAMMPS does in
   // a run's set-up, outside its "Loop time"; a diagnostic, not part of the state.
   double setup_seconds() const { return setup_seconds_; }
+  // Steps this object advanced in closed form (fall_freely) rather than stepped: a rate counts
+  // only the others. A diagnostic, not part of the state.
+  std::int64_t free_fall_steps() const { return free_fall_steps_; }
 
   SimulationState state() const;
   // Continues from `state`; the walls' friction stays that of this simulation's settings.
@@ -204,6 +215,7 @@ class Simulation {
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
+  std::int64_t free_fall_steps_ = 0;
   bool forces_valid_ = false;
   bool stepped_ = false;  // setup_seconds_ is measured (by the first step)
   double setup_seconds_ = 0.0;
