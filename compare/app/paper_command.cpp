@@ -43,9 +43,9 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   app.add_option("--mu", mu_text,
                  "only these wall frictions of Figs. 3 and 5 (e.g. 0.2,0.6; default: all)");
   app.add_flag("--full-fall", full_fall,
-               "batch filling: step every batch through its whole fall from the insertion region, "
-               "the column settling meanwhile (default: the free fall to a bead above the column "
-               "in closed form, the column held still)");
+               "batch filling: step every batch through its whole fall from the insertion region "
+               "(default: its free fall to a bead above the column in closed form, while the "
+               "column steps on alone)");
   app.add_flag("--dry-run", dry_run, "print the cases and their estimated CPU time, run nothing");
   app.add_option("--rate", rate,
                  "for --dry-run: particle-steps/s of one core of this machine (the rate dem "

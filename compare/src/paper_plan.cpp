@@ -99,18 +99,20 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
   const long n_batches = (g.count + batch - 1) / batch;
   const double fall = std::sqrt(2.0 * g.z_top);
   const double per_batch = 2.0 * fall + s.batch_settle;
-  double pour_steps = 0.0, pour_tau = 0.0;
+  double pour_steps = 0.0;
   for (long k = 1; k <= n_batches; ++k) {
-    // With pour.skip_free_fall, the batch's lowest bead (at the region's bottom) is brought in
-    // closed form to a bead and the skin (0.3) above the column of the k - 1 batches before it
-    // (at volume fraction 0.6, as z_bottom assumes); that time costs no steps.
+    const double beads = static_cast<double>(std::min(g.count, k * batch));
+    pour_steps += steps(per_batch) * beads;
+    // With pour.skip_free_fall, the batch's lowest bead (at the region's bottom) falls in closed
+    // form to a bead and the skin (0.3) above the column of the k - 1 batches before it (at
+    // volume fraction 0.6, as z_bottom assumes), while only that column steps.
     const double column = static_cast<double>((k - 1) * batch) * (M_PI / 6.0) /
                           (0.6 * M_PI * g.radius * g.radius);
     const double drop = g.z_bottom - column - 1.3;
-    const double skipped = s.skip_free_fall && drop > 0.0 ? std::sqrt(2.0 * drop) : 0.0;
-    pour_steps += steps(per_batch - skipped) * static_cast<double>(std::min(g.count, k * batch));
-    pour_tau += per_batch - skipped;
+    if (s.skip_free_fall && drop > 0.0)
+      pour_steps -= steps(std::sqrt(2.0 * drop)) * (beads - static_cast<double>((k - 1) * batch));
   }
+  const double pour_tau = per_batch * static_cast<double>(n_batches);
   c.stages.push_back({stage_name(Stage::pour), pour_tau, pour_steps});
   c.stages.push_back({stage_name(Stage::settle), s.batch_settle, steps(s.batch_settle) * g.count});
   c.spec.label = figure_label(figure, mu_w, d, seed);

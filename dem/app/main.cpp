@@ -98,12 +98,12 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
     std::printf("dem: stage %-7s ended at t = %8.2f tau (step %lld): %s\n", s.name.c_str(),
                 s.end_time, static_cast<long long>(s.end_step), s.ended_by.c_str());
   const Sample& last = protocol.samples().back();
-  // Steps a batch's free fall was advanced by in closed form (pour.skip_free_fall) cost nothing.
+  // Steps in which every bead fell freely, advanced in closed form (pour.skip_free_fall), cost nothing.
   const double steps = double(sim.step_index() - first_step - sim.free_fall_steps());
   std::printf("dem: %.0f steps in %.1f s wall, %.3g particle-steps/s\n", steps, wall,
               steps * sim.particles().size() / wall);
   if (sim.free_fall_steps() > 0)
-    std::printf("dem: %lld more steps of the batches' free fall advanced in closed form "
+    std::printf("dem: %lld more steps with every bead falling freely, advanced in closed form "
                 "(pour.skip_free_fall)\n",
                 static_cast<long long>(sim.free_fall_steps()));
   // Without sampling, frames, checkpoints and the set-up before the first step (the first

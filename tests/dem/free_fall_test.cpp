@@ -1,6 +1,6 @@
 // The closed-form free fall of a poured batch (Simulation::fall_freely, pour.skip_free_fall):
-// against velocity Verlet stepping through the same fall, the beads it holds still, and where the
-// protocol stops the batch above the column.
+// against velocity Verlet stepping through the same fall, the others stepping as without the
+// batch, and where the protocol stops the batch above the column.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -80,26 +80,44 @@ TEST(FreeFall, ClosedFormIsVelocityVerletThroughTheSameFall) {
   }
 }
 
-TEST(FreeFall, HoldsTheBeadsBeforeTheFirstStill) {
-  Simulation sim = airborne(10.0, {0.0, 1.0, 2.0, 0.5});
-  sim.run(10);
-  const Particles before = sim.particles();
-  const double t = sim.time();
-  sim.fall_freely(2, 300);
-  const Particles& after = sim.particles();
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(after.position[i], before.position[i]) << i;
-    EXPECT_EQ(after.velocity[i], before.velocity[i]) << i;
+// The falling beads are out of the others' steps: those step bit for bit as a simulation that
+// never had them (here beads landing on the floor and on each other), while the falling ones
+// follow the closed form.
+TEST(FreeFall, StepsTheOthersAsIfTheFallingBeadsWereNotThere) {
+  const std::vector<double> speeds = {3.0, 2.0, 4.0, 1.0, 2.5};
+  Simulation alone = airborne(1.2, speeds), with_batch = airborne(1.2, speeds);
+  for (Simulation* sim : {&alone, &with_batch})
+    sim->add_particle(Vec3(-1.5, 0.1, 2.3), Vec3(0, 0, -3.5), 0.5, 1.0);
+  const std::size_t first = with_batch.particles().size();
+  const Vec3 x0(0.5, -0.5, 40.0), v0(0, 0, -1.0), offset(1.2, 0, 0.3);
+  with_batch.add_particle(x0, v0, 0.5, 1.0);
+  with_batch.add_particle(x0 + offset, v0, 0.5, 1.0);
+  const std::int64_t m = 8000;  // 0.8 tau: the others land and bounce
+  alone.run(m);
+  with_batch.fall_freely(first, m);
+  EXPECT_EQ(with_batch.step_index(), alone.step_index());
+  EXPECT_EQ(with_batch.time(), alone.time());
+  EXPECT_EQ(with_batch.free_fall_steps(), 0);  // the others were stepped
+  ASSERT_EQ(with_batch.particles().size(), first + 2);
+  for (std::size_t i = 0; i < first; ++i) {
+    EXPECT_EQ(with_batch.particles().id[i], alone.particles().id[i]);
+    EXPECT_EQ(with_batch.particles().position[i], alone.particles().position[i]) << i;
+    EXPECT_EQ(with_batch.particles().velocity[i], alone.particles().velocity[i]) << i;
+    EXPECT_EQ(with_batch.particles().angular_velocity[i], alone.particles().angular_velocity[i]) << i;
   }
-  for (std::size_t i = 2; i < 4; ++i) {
-    const double T = 300 * sim.settings().dt;
-    EXPECT_NEAR(after.position[i].z(), before.position[i].z() + before.velocity[i].z() * T - 0.5 * T * T,
-                1e-12)
-        << i;
-    EXPECT_NEAR(after.velocity[i].z(), before.velocity[i].z() - T, 1e-12) << i;
+  const double T = static_cast<double>(m) * alone.settings().dt;
+  // They did land: the first bead is not where a free fall would have taken it.
+  EXPECT_GT(alone.particles().position[0].z(), 1.2 - speeds[0] * T - 0.5 * T * T + 1.0);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::size_t i = first + k;
+    EXPECT_EQ(with_batch.particles().id[i], static_cast<std::int64_t>(i));
+    const Vec3 start = k == 0 ? x0 : Vec3(x0 + offset);
+    const Vec3 expected = start + T * v0 + Vec3(0, 0, -0.5 * T * T);
+    EXPECT_NEAR((with_batch.particles().position[i] - expected).norm(), 0.0, 1e-12) << i;
+    EXPECT_NEAR((with_batch.particles().velocity[i] - (v0 + Vec3(0, 0, -T))).norm(), 0.0, 1e-12) << i;
   }
-  EXPECT_EQ(sim.step_index(), 310);
-  EXPECT_NEAR(sim.time(), t + 300 * sim.settings().dt, 1e-12);
+  with_batch.run(10);  // and it steps on with them
+  EXPECT_EQ(with_batch.particles().size(), first + 2);
 }
 
 // A fall shorter than half the skin moves no bead far enough for step() to rebuild the lists on
@@ -112,17 +130,17 @@ TEST(FreeFall, ListsAreBuiltAgainAfterAShortFall) {
   s.skin = 2.0;  // a fall of 0.5 is then short (a rebuild at 1.0)
   Simulation sim(s);
   sim.add_particle(Vec3(0, 0, 10.0), Vec3::Zero(), 0.5, 1.0);
-  sim.add_particle(Vec3(0, 0, 11.5), Vec3::Zero(), 0.5, 1.0);  // a gap of 0.5 above the first
   sim.run(1);
-  const double T = std::sqrt(2.0 * 0.4995);  // to a gap of 0.0005, closed in 5 steps
-  sim.fall_freely(1, static_cast<std::int64_t>(T / s.dt));
+  // A gap of 0.5 above the first, closing at 1 d/tau (both fall alike otherwise).
+  sim.add_particle(Vec3(0, 0, 11.5), sim.particles().velocity[0] + Vec3(0, 0, -1.0), 0.5, 1.0);
+  sim.fall_freely(1, 4995);  // to a gap of 0.0005, closed in 5 steps
   const auto approach = [&] {
     const Particles& p = sim.particles();
     const std::size_t upper = p.position[0].z() > p.position[1].z() ? 0 : 1;
     return (p.velocity[upper] - p.velocity[1 - upper]).z();
   };
-  const double before = approach();  // about -0.99 d/tau
-  ASSERT_LT(before, -0.9);
+  const double before = approach();  // -1 d/tau
+  ASSERT_LT(before, -0.99);
   // Step on until the overlap is 0.001 (some 10 steps of contact): by then the contact has slowed
   // the approach (both beads fall alike; only the contact changes how fast they meet).
   for (int k = 0; k < 400; ++k) {
@@ -132,11 +150,11 @@ TEST(FreeFall, ListsAreBuiltAgainAfterAShortFall) {
   EXPECT_GT(approach(), before + 0.002);  // by 0.007 d/tau; unfelt, by nothing
 }
 
-TEST(FreeFall, RefusesAMovingWallAndABeadBeyondTheCount) {
+TEST(FreeFall, RefusesBeadsAlreadyListedOrBeyondTheCount) {
   Simulation sim = airborne(10.0, {1.0});
   EXPECT_THROW(sim.fall_freely(2, 10), std::logic_error);
-  sim.wall(WallKind::kFloor).velocity = Vec3(0, 0, 0.01);
-  EXPECT_THROW(sim.fall_freely(0, 10), std::logic_error);
+  sim.run(1);
+  EXPECT_THROW(sim.fall_freely(0, 10), std::logic_error);  // in the list now
 }
 
 // The first batch has no column under it, so holding one still changes nothing: the batch that

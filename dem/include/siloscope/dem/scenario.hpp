@@ -300,7 +300,7 @@ inline constexpr ScenarioKey<bool> pour_settle_batches{
 inline constexpr ScenarioKey<bool> pour_skip_free_fall{
     "pour.skip_free_fall", "",
     "batch filling: advance each new batch in closed form through its free fall to a bead and "
-    "the skin above the column, holding the column still meanwhile",
+    "the skin above the column, while the column steps on alone",
     [](Scenario& s) -> bool& { return s.pour_skip_free_fall; }};
 inline constexpr ScenarioKey<std::int64_t> pour_batch_size{
     "pour.batch_size", "", "beads per batch (0: as many as the region holds)",
