@@ -92,6 +92,47 @@ TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
   expect_same_frames(whole, third);
 }
 
+// Batch filling with the free falls in closed form: a stop asked for during a batch's skipped
+// fall is honoured at the first settle check after it, so the run resumes bit for bit.
+TEST(Restart, BatchFillingWithSkippedFallsResumesBitIdentically) {
+  const Scenario scenario = tiny({"pour.settle_batches=true", "pour.batch_size=50",
+                                  "pour.skip_free_fall=true", "pour.z_top=25", "settle.max_time=1"});
+  Protocol whole(scenario);
+  whole.run();
+  ASSERT_EQ(whole.batch_samples().size(), 3u);
+  ASSERT_GT(whole.simulation().free_fall_steps(), 0);
+  // Just after batches 1 and 2 are weighed: inside the next batch's skipped fall.
+  const double after_first = whole.samples().at(whole.batch_samples()[0]).time + 1e-3;
+  const double after_second = whole.samples().at(whole.batch_samples()[1]).time + 1e-3;
+
+  const std::string checkpoint = temp_path("batch_checkpoint");
+  Protocol first(scenario);
+  first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
+  first.set_stop_time(after_first);
+  EXPECT_THROW(first.run(), Interrupted);
+  EXPECT_EQ(first.simulation().particles().size(), 100u);  // the falling batch is back in
+  Protocol second = resume_protocol(checkpoint);
+  second.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
+  second.set_stop_time(after_second);
+  EXPECT_THROW(second.run(), Interrupted);
+  Protocol third = resume_protocol(checkpoint);
+  third.run();
+  std::filesystem::remove(checkpoint);
+
+  const Particles& a = whole.simulation().particles();
+  const Particles& b = third.simulation().particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << i;
+  }
+  EXPECT_EQ(whole.simulation().step_index(), third.simulation().step_index());
+  ASSERT_EQ(third.batch_samples().size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(whole.samples().at(whole.batch_samples()[k]).apparent_mass,
+              third.samples().at(third.batch_samples()[k]).apparent_mass);
+}
+
 TEST(Restart, ResumedRunWithSpooledFramesIsBitIdentical) {
   // As dem does it: frames spooled to disk, the checkpoint counting them; the first run goes on
   // past its checkpoint and is then "killed" in the middle of a frame, so the spool holds frames
