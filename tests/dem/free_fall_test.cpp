@@ -32,6 +32,13 @@ std::map<std::int64_t, std::size_t> rows_by_id(const Particles& p) {
   return rows;
 }
 
+// Bead i of a and bead j of b in the same place, with the same velocity, to the tolerances.
+void expect_same_motion(const Particles& a, std::size_t i, const Particles& b, std::size_t j,
+                        double position_tolerance, double velocity_tolerance) {
+  EXPECT_NEAR((a.position[i] - b.position[j]).norm(), 0.0, position_tolerance) << a.id[i];
+  EXPECT_NEAR((a.velocity[i] - b.velocity[j]).norm(), 0.0, velocity_tolerance) << a.id[i];
+}
+
 Scenario one_batch(bool skip) {
   return Scenario::resolve("", "free fall test",
                            {"particles.count=40", "silo.radius=3", "pour.settle_batches=true",
@@ -56,14 +63,8 @@ TEST(FreeFall, ClosedFormIsVelocityVerletThroughTheSameFall) {
   EXPECT_EQ(jumped.time(), stepped.time());  // the clock summed as the steps sum it
   EXPECT_EQ(jumped.free_fall_steps(), 5000);
   EXPECT_EQ(stepped.free_fall_steps(), 0);
-  for (std::size_t i = 0; i < speeds.size(); ++i) {
-    EXPECT_NEAR((jumped.particles().position[i] - stepped.particles().position[i]).norm(), 0.0,
-                1e-10)
-        << i;
-    EXPECT_NEAR((jumped.particles().velocity[i] - stepped.particles().velocity[i]).norm(), 0.0,
-                1e-11)
-        << i;
-  }
+  for (std::size_t i = 0; i < speeds.size(); ++i)
+    expect_same_motion(jumped.particles(), i, stepped.particles(), i, 1e-10, 1e-11);
   stepped.run(2000);
   jumped.run(2000);
   const auto stepped_rows = rows_by_id(stepped.particles()), jumped_rows = rows_by_id(jumped.particles());
@@ -71,12 +72,7 @@ TEST(FreeFall, ClosedFormIsVelocityVerletThroughTheSameFall) {
     const std::size_t j = jumped_rows.at(id);
     // Not through the floor: in free fall the beads at speeds 1.5 and 2 would be below z = 0.4.
     EXPECT_GT(stepped.particles().position[i].z(), 0.45) << id;
-    EXPECT_NEAR((jumped.particles().position[j] - stepped.particles().position[i]).norm(), 0.0,
-                1e-8)
-        << id;
-    EXPECT_NEAR((jumped.particles().velocity[j] - stepped.particles().velocity[i]).norm(), 0.0,
-                1e-6)
-        << id;
+    expect_same_motion(stepped.particles(), i, jumped.particles(), j, 1e-8, 1e-6);
   }
 }
 
@@ -181,8 +177,7 @@ TEST(FreeFall, FirstBatchOntoTheFloorIsTheSteppedFallToRoundOff) {
   double lowest = 1e300;
   for (std::size_t i = 0; i < a.particles().size(); ++i) {
     const std::size_t j = rows_b.at(a.particles().id[i]);
-    EXPECT_NEAR((a.particles().position[i] - b.particles().position[j]).norm(), 0.0, 1e-9);
-    EXPECT_NEAR((a.particles().velocity[i] - b.particles().velocity[j]).norm(), 0.0, 1e-9);
+    expect_same_motion(a.particles(), i, b.particles(), j, 1e-9, 1e-9);
     lowest = std::min(lowest, a.particles().position[i].z() - a.particles().radius[i]);
   }
   const Scenario& sc = skipped.scenario();
