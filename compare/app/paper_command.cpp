@@ -28,7 +28,7 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   int seeds = 5;
   std::uint64_t first_seed = 1;
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
-  bool dry_run = false, cached_only = false, report = false, force = false, full_fall = false;
+  bool dry_run = false, cached_only = false, report = false, force = false;
   double rate = kParticleStepsPerCoreSecond;
   std::string d_text, mu_text;
   app.add_option("--figure", figure, "2, 3, 4, 5, claims or all")->capture_default_str();
@@ -42,10 +42,6 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
                  "only these bead sizes of Fig. 2 (e.g. 2,3; default: the scale's all)");
   app.add_option("--mu", mu_text,
                  "only these wall frictions of Figs. 3 and 5 (e.g. 0.2,0.6; default: all)");
-  app.add_flag("--full-fall", full_fall,
-               "batch filling: step every batch through its whole fall from the insertion region "
-               "(default: its free fall to a bead above the column in closed form, while the "
-               "column steps on alone)");
   app.add_flag("--dry-run", dry_run, "print the cases and their estimated CPU time, run nothing");
   app.add_option("--rate", rate,
                  "for --dry-run: particle-steps/s of one core of this machine (the rate dem "
@@ -74,14 +70,10 @@ int paper_command(int argc, char** argv, const std::string& default_dem) {
   }
   if (format != "markdown" && format != "json")
     throw std::invalid_argument("--format '" + format + "': use markdown or json");
-  PaperScale scale =
+  const PaperScale scale =
       restrict_scale(paper_scale(scale_name),
                      d_text.empty() ? std::vector<double>{} : parse_range(d_text, 1.0, "--d"),
                      mu_text.empty() ? std::vector<double>{} : parse_range(mu_text, 0.2, "--mu"));
-  if (full_fall) {
-    scale.skip_free_fall = false;
-    scale.rationale += "; --full-fall: every batch stepped through its whole fall";
-  }
   PaperPlan plan = plan_paper(scale, figure, seeds, first_seed, rate);
   if (dry_run) {
     plan.cores = static_cast<int>(jobs);  // one dem per core

@@ -100,26 +100,14 @@ PaperCase batch_case(const PaperScale& s, const std::string& figure, double mu_w
   const double fall = std::sqrt(2.0 * g.z_top);
   const double per_batch = 2.0 * fall + s.batch_settle;
   double pour_steps = 0.0;
-  for (long k = 1; k <= n_batches; ++k) {
-    const double beads = static_cast<double>(std::min(g.count, k * batch));
-    pour_steps += steps(per_batch) * beads;
-    // With pour.skip_free_fall, the batch's lowest bead (at the region's bottom) falls in closed
-    // form to a bead and the skin (0.3) above the column of the k - 1 batches before it (at
-    // volume fraction 0.6, as z_bottom assumes), while only that column steps.
-    const double column = static_cast<double>((k - 1) * batch) * (M_PI / 6.0) /
-                          (0.6 * M_PI * g.radius * g.radius);
-    const double drop = g.z_bottom - column - 1.3;
-    if (s.skip_free_fall && drop > 0.0)
-      pour_steps -= steps(std::sqrt(2.0 * drop)) * (beads - static_cast<double>((k - 1) * batch));
-  }
-  const double pour_tau = per_batch * static_cast<double>(n_batches);
-  c.stages.push_back({stage_name(Stage::pour), pour_tau, pour_steps});
+  for (long k = 1; k <= n_batches; ++k)
+    pour_steps += steps(per_batch) * static_cast<double>(std::min(g.count, k * batch));
+  c.stages.push_back({stage_name(Stage::pour), per_batch * n_batches, pour_steps});
   c.stages.push_back({stage_name(Stage::settle), s.batch_settle, steps(s.batch_settle) * g.count});
   c.spec.label = figure_label(figure, mu_w, d, seed);
   c.spec.sets = common_sets(s, g, seed, mu_w);
   c.spec.sets.push_back(keys::pour_settle_batches.set(true));
   c.spec.sets.push_back(keys::pour_batch_size.set(static_cast<std::int64_t>(batch)));
-  if (s.skip_free_fall) c.spec.sets.push_back(keys::pour_skip_free_fall.set(true));
   c.spec.sets.push_back(keys::settle_max_time.set(s.batch_settle));
   c.spec.sets.push_back(keys::motion_wall.set(MovingWall::none));
   return c;
@@ -182,8 +170,8 @@ PaperScale paper_scale(const std::string& name) {
         "methods the paper follows), filled to 6 silo diameters (44280 beads at d = 1), beads "
         "poured at volume fraction 0.13 from z = 280, contact preset paper, dt = 1e-4 tau, the "
         "wall dragged up at 0.001 d/tau by 0.05 d, then stopped for 10 tau; batch filling in 4 "
-        "batches of at most 2 falls + 5 tau each, each batch's free fall to a bead above the "
-        "column done in closed form (the falls from z = 280 are most of the cost)";
+        "batches of "
+        "at most 2 falls + 5 tau each (the falls from z = 280 are most of the cost)";
     return s;
   }
   if (name == "reduced") {
@@ -205,8 +193,7 @@ PaperScale paper_scale(const std::string& name) {
         "the paper's protocol in a silo half as wide: R = 5, filled to 6 silo diameters (5535 "
         "beads at d = 1), dropped from z = 140; bead sizes d = 1, 1.5, 2, 3 (R/d 5 to 1.67; d = 4 "
         "would give R/d = 1.25); the mu_w series at d = 2 has R/d = 2.5; 5 batches of at most 5 "
-        "tau settling each (the free fall to a bead above the column in closed form), settling "
-        "threshold 1e-5 m g d, wall travel 0.05 d, relaxation 10 tau";
+        "tau settling each, settling threshold 1e-5 m g d, wall travel 0.05 d, relaxation 10 tau";
     return s;
   }
   throw std::invalid_argument("--scale '" + name + "': use paper or reduced");

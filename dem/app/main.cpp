@@ -98,14 +98,9 @@ int execute(Protocol& protocol, const std::string& label, const std::string& out
     std::printf("dem: stage %-7s ended at t = %8.2f tau (step %lld): %s\n", s.name.c_str(),
                 s.end_time, static_cast<long long>(s.end_step), s.ended_by.c_str());
   const Sample& last = protocol.samples().back();
-  // Steps in which every bead fell freely, advanced in closed form (pour.skip_free_fall), cost nothing.
-  const double steps = double(sim.step_index() - first_step - sim.free_fall_steps());
+  const double steps = double(sim.step_index() - first_step);
   std::printf("dem: %.0f steps in %.1f s wall, %.3g particle-steps/s\n", steps, wall,
               steps * sim.particles().size() / wall);
-  if (sim.free_fall_steps() > 0)
-    std::printf("dem: %lld more steps with every bead falling freely, advanced in closed form "
-                "(pour.skip_free_fall)\n",
-                static_cast<long long>(sim.free_fall_steps()));
   // Without sampling, frames, checkpoints and the set-up before the first step (the first
   // neighbour list and forces): the rate to set beside another code's loop time, which leaves out
   // the same set-up (LAMMPS's "Loop time").

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -253,10 +252,8 @@ void Protocol::pour_in_settled_batches(const ProgressCallback& progress) {
   const std::int64_t batch_steps = steps_of(2.0 * fall + scenario_.settle_max_time);
   while (position_.batch_start_step >= 0 || !pourer_.done()) {
     if (position_.batch_start_step < 0) {
-      const std::size_t first = sim_.particles().size();
       pourer_.insert_batch(sim_);
       position_.batch_start_step = sim_.step_index();
-      if (scenario_.pour_skip_free_fall) skip_free_fall(first, progress);
     }
     bool settled = false;
     advance_to(position_.batch_start_step + batch_steps, std::string(to_string(Stage::pour)),
@@ -271,44 +268,6 @@ void Protocol::pour_in_settled_batches(const ProgressCallback& progress) {
     batch_samples_.push_back(samples_.size() - 1);
     position_.batch_start_step = -1;
   }
-}
-
-void Protocol::skip_free_fall(std::size_t first, const ProgressCallback& progress) {
-  // A new batch starts at rest relative to itself (every bead at -pour.velocity, no spin) and
-  // every bead has the same acceleration, so it falls as one rigid cloud and none of its beads
-  // touches another, the cylinder (the insertion keeps them a radius inside it) or the column
-  // until its lowest bead reaches the column. That part of its fall is done in closed form while
-  // the column steps on alone (docs/physics.md, Pouring and batch filling): the same dynamics,
-  // without the cloud's beads in the column's steps and lists. No sample, frame or checkpoint
-  // falls inside it.
-  const Particles& p = sim_.particles();
-  const Wall& floor = sim_.wall(WallKind::kFloor);
-  double column_top = floor.enabled ? floor.position : -std::numeric_limits<double>::infinity();
-  const double g = scenario_.gravity;
-  if (!(g > 0.0)) return;
-  // A column bead rises no higher than its ballistic apex, v_z^2 / 2g above it.
-  for (std::size_t i = 0; i < first; ++i) {
-    const double rise = std::max(0.0, p.velocity[i].z());
-    column_top = std::max(column_top, p.position[i].z() + p.radius[i] + rise * rise / (2.0 * g));
-  }
-  double cloud_bottom = std::numeric_limits<double>::infinity();
-  for (std::size_t i = first; i < p.size(); ++i)
-    cloud_bottom = std::min(cloud_bottom, p.position[i].z() - p.radius[i]);
-  if (!std::isfinite(column_top) || !std::isfinite(cloud_bottom)) return;  // nothing to land on
-  const double drop = cloud_bottom - column_top - (scenario_.diameter + scenario_.skin);
-  if (!(drop > 0.0)) return;
-  // drop = u t + g t^2 / 2 for the initial downward speed u.
-  const double u = scenario_.pour_velocity;
-  const double t = (std::sqrt(u * u + 2.0 * g * drop) - u) / g;
-  // Whole settle checks, so that the batch's checks fall on the steps they would without this.
-  const std::int64_t check = std::max<std::int64_t>(1, steps_of(scenario_.settle_check_interval));
-  const auto steps = static_cast<std::int64_t>(std::floor(t / scenario_.dt)) / check * check;
-  sim_.fall_freely(first, steps, [&](std::int64_t done) {
-    if (progress && done % check == 0)
-      progress(std::string(to_string(Stage::pour)), double(pourer_.inserted()) / double(pourer_.target()), sim_,
-               "N=" + std::to_string(sim_.particles().size()) + " (a batch falling, " +
-                   std::to_string(100 * done / steps) + "% of its fall)");
-  });
 }
 
 void Protocol::run(const ProgressCallback& progress) {

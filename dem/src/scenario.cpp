@@ -73,7 +73,6 @@ const std::vector<Field>& fields() {
       field<k::pour_velocity>(),
       field<k::pour_max_attempts>(),
       field<k::pour_settle_batches>(),
-      field<k::pour_skip_free_fall>(),
       field<k::pour_batch_size>(),
       field<k::settle_ke_threshold>(),
       field<k::settle_max_time>(),
@@ -346,9 +345,6 @@ void Scenario::validate() const {
           "pour.z_top must exceed pour.z_bottom by at least one diameter");
   require(pour_z_bottom >= 0.5 * diameter, "pour.z_bottom must be above the floor");
   require(!lid || lid_height > pour_z_top, "silo.lid_height must be above pour.z_top");
-  require(!pour_skip_free_fall || pour_settle_batches,
-          "pour.skip_free_fall applies to batch filling only: set pour.settle_batches = true, or "
-          "drop pour.skip_free_fall");
   // Durations and intervals become step counts (Protocol::steps_of): each must fit the range in
   // which a double counts steps exactly, so that stages and their sums stay far inside int64.
   namespace k = scenario_keys;

@@ -50,7 +50,6 @@ void Simulation::rebuild_neighbors() {
   contact_drift_ = 0.0;
   position_at_build_ = particles_.position;
   rebuild_wall_contacts(sort ? &order : nullptr);
-  beads_listed_ = particles_.size();
   needs_rebuild_ = false;
 }
 
@@ -196,7 +195,10 @@ void Simulation::step() {
       }
     });
   }
-  move_walls();
+  for (Wall& wall : settings_.walls) {
+    // Planes move with their velocity; the cylinder's geometry is invariant along its axis.
+    if (wall.kind != WallKind::kCylinder) wall.position += dt * wall.velocity.z();
+  }
   const double trigger = 0.5 * settings_.skin;
   if (max_sq > trigger * trigger) needs_rebuild_ = true;
   contact_drift_ += dt * std::sqrt(max_speed_sq) + contact_rounding_per_step_;
@@ -206,68 +208,8 @@ void Simulation::step() {
   if (settings_.finite_check_every > 0 && step_ % settings_.finite_check_every == 0) check_finite();
 }
 
-void Simulation::move_walls() {
-  for (Wall& wall : settings_.walls) {
-    // Planes move with their velocity; the cylinder's geometry is invariant along its axis.
-    if (wall.kind != WallKind::kCylinder) wall.position += settings_.dt * wall.velocity.z();
-  }
-}
-
 void Simulation::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
-}
-
-void Simulation::fall_freely(std::size_t first, std::int64_t steps,
-                             const std::function<void(std::int64_t)>& after_step) {
-  const std::size_t n = particles_.size();
-  if (first > n) throw std::logic_error("fall_freely: first bead beyond the bead count");
-  if (first < beads_listed_)
-    throw std::logic_error("fall_freely: the falling beads must have been added since the last "
-                           "neighbour list (a batch just inserted)");
-  if (steps <= 0) return;
-  // Out of the simulation: no list holds them yet, so the others step as if they had never come.
-  auto tail = [&](auto& values) {
-    std::vector<typename std::decay_t<decltype(values)>::value_type> out(values.begin() + first,
-                                                                          values.end());
-    values.resize(first);
-    return out;
-  };
-  Particles falling;
-  falling.position = tail(particles_.position);
-  falling.velocity = tail(particles_.velocity);
-  falling.angular_velocity = tail(particles_.angular_velocity);
-  falling.force = tail(particles_.force);
-  falling.torque = tail(particles_.torque);
-  falling.radius = tail(particles_.radius);
-  falling.mass = tail(particles_.mass);
-  falling.id = tail(particles_.id);
-  position_at_build_.resize(first);
-  if (first == 0) {
-    // Nothing else to step: the clock and the walls move as step() moves them.
-    for (std::int64_t s = 0; s < steps; ++s) {
-      move_walls();
-      time_ += settings_.dt;
-      ++step_;
-    }
-    free_fall_steps_ += steps;
-  } else {
-    for (std::int64_t s = 0; s < steps; ++s) {
-      step();
-      if (after_step) after_step(s + 1);
-    }
-  }
-  const double fall_time = static_cast<double>(steps) * settings_.dt;
-  const Vec3 g = settings_.gravity;
-  for (std::size_t k = 0; k < falling.size(); ++k) {
-    const Vec3 x = falling.position[k] + fall_time * falling.velocity[k] + 0.5 * fall_time * fall_time * g;
-    particles_.add(x, falling.velocity[k] + fall_time * g, falling.radius[k], falling.mass[k],
-                   falling.id[k]);
-    particles_.angular_velocity.back() = falling.angular_velocity[k];
-    // Gravity is all that acts on them: the forces of the others' last evaluation stay valid.
-    particles_.force.back() = falling.mass[k] * g;
-    position_at_build_.push_back(x);
-  }
-  needs_rebuild_ = true;
 }
 
 void Simulation::check_finite() const {
@@ -358,7 +300,6 @@ void Simulation::restore(const SimulationState& st) {
   note_wall_records();
   time_ = st.time;
   step_ = st.step;
-  beads_listed_ = st.complete ? n : 0;
   if (!st.complete) {
     neighbors_ = NeighborList{};  // no history of an earlier run's beads may be carried over
     needs_rebuild_ = true;

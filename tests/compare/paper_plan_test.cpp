@@ -101,45 +101,6 @@ TEST(PaperPlan, EstimateGrowsWithBeadsAndTravel) {
     }
 }
 
-// Batch filling takes each batch's free fall in closed form by default (pour.skip_free_fall);
-// --full-fall (skip_free_fall = false) steps through it. Only the batch-filled cases change: the
-// same simulated time, fewer particle-steps, by at most the batch's beads over a fall from z_top
-// per batch (the column under it still steps).
-TEST(PaperPlan, SkippedFreeFallIsCheaperAndOnlyInBatchFilling) {
-  for (const std::string scale : {"paper", "reduced"}) {
-    const sc::PaperScale skipping = sc::paper_scale(scale);
-    ASSERT_TRUE(skipping.skip_free_fall);
-    sc::PaperScale full = skipping;
-    full.skip_free_fall = false;
-    const sc::PaperPlan a = sc::plan_paper(skipping, "all", 1), b = sc::plan_paper(full, "all", 1);
-    ASSERT_EQ(a.cases.size(), b.cases.size());
-    EXPECT_LT(a.total_cpu_seconds, b.total_cpu_seconds) << scale;
-    for (std::size_t i = 0; i < a.cases.size(); ++i) {
-      const sc::PaperCase &x = a.cases[i], &y = b.cases[i];
-      const bool batches = x.figure == "2" || x.figure == "3";
-      EXPECT_EQ(has_set(x, "pour.skip_free_fall=true"), batches) << x.spec.label;
-      EXPECT_FALSE(has_set(y, "pour.skip_free_fall=true")) << y.spec.label;
-      if (!batches) {
-        EXPECT_EQ(x.spec.sets, y.spec.sets) << x.spec.label;
-        EXPECT_EQ(x.estimated_cpu_seconds, y.estimated_cpu_seconds) << x.spec.label;
-        continue;
-      }
-      const auto batch_set = std::find_if(x.spec.sets.begin(), x.spec.sets.end(), [](const std::string& t) {
-        return t.rfind("pour.batch_size=", 0) == 0;
-      });
-      ASSERT_NE(batch_set, x.spec.sets.end());
-      const double batch = std::stod(batch_set->substr(std::string("pour.batch_size=").size()));
-      const double n_batches = std::ceil(static_cast<double>(x.particles) / batch);
-      const double fall_steps = std::sqrt(2.0 * skipping.drop_height / x.diameter) / sc::kDtTau;
-      EXPECT_EQ(x.stages.at(0).tau, y.stages.at(0).tau) << x.spec.label;
-      EXPECT_LT(x.stages.at(0).particle_steps, y.stages.at(0).particle_steps) << x.spec.label;
-      EXPECT_GT(x.stages.at(0).particle_steps,
-                y.stages.at(0).particle_steps - n_batches * batch * fall_steps)
-          << x.spec.label;
-    }
-  }
-}
-
 TEST(PaperPlan, BadInputIsRefused) {
   EXPECT_THROW(sc::paper_scale("huge"), std::invalid_argument);
   EXPECT_THROW(sc::plan_paper(sc::paper_scale("paper"), "6", 5), std::invalid_argument);

@@ -14,8 +14,7 @@ add_executable(dem_tests
   column_analysis_test.cpp
   elastic_energy_test.cpp
   bead_stack_test.cpp
-  run_file_layout_test.cpp
-  free_fall_test.cpp)
+  run_file_layout_test.cpp)
 target_link_libraries(dem_tests PRIVATE Siloscope::dem GSL::gsl GTest::gtest_main)
 target_include_directories(dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_compile_definitions(dem_tests PRIVATE SILOSCOPE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

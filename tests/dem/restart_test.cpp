@@ -7,9 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <functional>
 #include <optional>
+#include <fstream>
 
 #include "siloscope/dem/frame_spool.hpp"
 #include "siloscope/dem/hdf5_file.hpp"
@@ -56,41 +55,6 @@ void expect_same_frames(const Protocol& a, const Protocol& b) {
   }
 }
 
-// `scenario` stopped with a checkpoint at `first_stop`, resumed, stopped again at `second_stop`,
-// resumed and run to the end. `after_first` sees the first part.
-Protocol interrupted_twice(const Scenario& scenario, const std::string& name, double first_stop,
-                           double second_stop,
-                           const std::function<void(const Protocol&)>& after_first = {}) {
-  const std::string checkpoint = temp_path(name);
-  const auto writer = [&](const Protocol& p) { write_run_file(checkpoint, p, true); };
-  Protocol first(scenario);
-  first.set_checkpoint_writer(writer, 0.0);
-  first.set_stop_time(first_stop);
-  EXPECT_THROW(first.run(), Interrupted);
-  if (after_first) after_first(first);
-  Protocol second = resume_protocol(checkpoint);
-  second.set_checkpoint_writer(writer, 0.0);
-  second.set_stop_time(second_stop);
-  EXPECT_THROW(second.run(), Interrupted);
-  Protocol third = resume_protocol(checkpoint);
-  third.run();
-  std::filesystem::remove(checkpoint);
-  return third;
-}
-
-// The same beads in the same order, bit for bit, at the same step.
-void expect_same_beads(const Protocol& x, const Protocol& y) {
-  const Particles& a = x.simulation().particles();
-  const Particles& b = y.simulation().particles();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a.position[i], b.position[i]) << i;
-    ASSERT_EQ(a.velocity[i], b.velocity[i]) << i;
-    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << i;
-  }
-  EXPECT_EQ(x.simulation().step_index(), y.simulation().step_index());
-}
-
 }  // namespace
 
 TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
@@ -99,39 +63,33 @@ TEST(Restart, InterruptedAndResumedRunIsBitIdentical) {
   Protocol whole(scenario);
   whole.run();
 
+  const std::string checkpoint = temp_path("checkpoint");
+  Protocol first(scenario);
+  first.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
   // Stop twice in different stages: while pouring, then during the wall motion.
-  const double end_of_settle = whole.stages().at(1).end_time;
-  const Protocol third = interrupted_twice(scenario, "checkpoint", 4.0, end_of_settle + 0.5);
-  expect_same_beads(whole, third);
+  first.set_stop_time(4.0);
+  EXPECT_THROW(first.run(), Interrupted);
+  Protocol second = resume_protocol(checkpoint);
+  second.set_checkpoint_writer([&](const Protocol& p) { write_run_file(checkpoint, p, true); }, 0.0);
+  second.set_stop_time(whole.stages().at(1).end_time + 0.5);
+  EXPECT_THROW(second.run(), Interrupted);
+  Protocol third = resume_protocol(checkpoint);
+  third.run();
+  std::filesystem::remove(checkpoint);
+
+  const Particles& a = whole.simulation().particles();
+  const Particles& b = third.simulation().particles();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << i;
+  }
   ASSERT_EQ(whole.samples().size(), third.samples().size());
   EXPECT_EQ(whole.samples().back().apparent_mass, third.samples().back().apparent_mass);
+  EXPECT_EQ(whole.simulation().step_index(), third.simulation().step_index());
 
   expect_same_frames(whole, third);
-}
-
-// Batch filling with the free falls in closed form: a stop asked for during a batch's skipped
-// fall is honoured at the first settle check after it, so the run resumes bit for bit.
-TEST(Restart, BatchFillingWithSkippedFallsResumesBitIdentically) {
-  const Scenario scenario = tiny({"pour.settle_batches=true", "pour.batch_size=50",
-                                  "pour.skip_free_fall=true", "pour.z_top=25", "settle.max_time=1"});
-  Protocol whole(scenario);
-  whole.run();
-  ASSERT_EQ(whole.batch_samples().size(), 3u);
-  ASSERT_GT(whole.simulation().free_fall_steps(), 0);
-  // Just after batches 1 and 2 are weighed: inside the next batch's skipped fall.
-  const double after_first = whole.samples().at(whole.batch_samples()[0]).time + 1e-3;
-  const double after_second = whole.samples().at(whole.batch_samples()[1]).time + 1e-3;
-
-  const Protocol third = interrupted_twice(
-      scenario, "batch_checkpoint", after_first, after_second,
-      [](const Protocol& first) {
-        EXPECT_EQ(first.simulation().particles().size(), 100u);  // the falling batch is back in
-      });
-  expect_same_beads(whole, third);
-  ASSERT_EQ(third.batch_samples().size(), 3u);
-  for (std::size_t k = 0; k < 3; ++k)
-    EXPECT_EQ(whole.samples().at(whole.batch_samples()[k]).apparent_mass,
-              third.samples().at(third.batch_samples()[k]).apparent_mass);
 }
 
 TEST(Restart, ResumedRunWithSpooledFramesIsBitIdentical) {

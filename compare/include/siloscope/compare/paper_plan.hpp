@@ -30,10 +30,6 @@ struct PaperScale {
   int batches = 4;              // batch filling (Figs. 2, 3): batches per column
   double batch_settle = 5.0;    // settle.max_time of a batch-filled column, tau (each batch)
   double ke_threshold = 1e-6;   // settle.ke_threshold, m g d per bead
-  // Batch filling: each batch's free fall to a bead above the column in closed form while the
-  // column steps on alone (pour.skip_free_fall); false steps the whole fall (compare paper
-  // --full-fall).
-  bool skip_free_fall = true;
   double settle_time = 50.0;    // settle.max_time of a shared packing, tau
   double restart_settle = 5.0;  // settle.max_time of a case started from a packing, tau
   double travel = 0.05;         // wall travel, d

@@ -182,10 +182,6 @@ class Protocol {
   void sample();
   void pour_continuously(const ProgressCallback& progress);
   void pour_in_settled_batches(const ProgressCallback& progress);
-  // pour.skip_free_fall: the batch just inserted (beads from `first` on) falls in closed form,
-  // the column stepping on alone, until its lowest bead is a diameter and the skin above the
-  // column's top (or the floor) as it was at the insertion.
-  void skip_free_fall(std::size_t first, const ProgressCallback& progress);
   void end_stage(const std::string& why);
   double mean_kinetic_energy() const;
   std::int64_t steps_of(double duration) const;

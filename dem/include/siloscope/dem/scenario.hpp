@@ -57,7 +57,6 @@ struct Scenario {
   double pour_velocity = 0.0;  // initial downward speed of inserted beads
   int pour_max_attempts = 200;  // tries per bead before the insertion is declared impossible
   bool pour_settle_batches = false;  // batch filling: settle and record after every batch
-  bool pour_skip_free_fall = false;  // batch filling: each batch's fall to the column in closed form
   std::int64_t pour_batch_size = 0;  // beads per batch (0: as many as the region holds)
 
   double settle_ke_threshold = 1e-5;  // mean kinetic energy per bead, in m g d
@@ -297,11 +296,6 @@ inline constexpr ScenarioKey<int> pour_max_attempts{
 inline constexpr ScenarioKey<bool> pour_settle_batches{
     "pour.settle_batches", "", "batch filling: settle and record (M_fill, M_app) after each batch",
     [](Scenario& s) -> bool& { return s.pour_settle_batches; }};
-inline constexpr ScenarioKey<bool> pour_skip_free_fall{
-    "pour.skip_free_fall", "",
-    "batch filling: advance each new batch in closed form through its free fall to a bead and "
-    "the skin above the column, while the column steps on alone",
-    [](Scenario& s) -> bool& { return s.pour_skip_free_fall; }};
 inline constexpr ScenarioKey<std::int64_t> pour_batch_size{
     "pour.batch_size", "", "beads per batch (0: as many as the region holds)",
     [](Scenario& s) -> std::int64_t& { return s.pour_batch_size; },

@@ -3,7 +3,6 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -71,16 +70,6 @@ class Simulation {
 
   void step();
   void run(std::int64_t steps);
-  // `steps` steps in which beads [first, n) fall freely, in closed form, and the others are
-  // stepped as if those beads were not there. The falling beads touch nothing on the way (the
-  // caller makes sure of it: a batch just poured above a column, pour.skip_free_fall), so that is
-  // the same dynamics as stepping them all; under gravity alone velocity Verlet gives
-  // x += v T + g T^2/2, v += g T for T = steps dt, to round-off. They must have been added since
-  // the last neighbour list (std::logic_error otherwise). With no other bead the clock just moves
-  // on (free_fall_steps). The lists are built again before the next step. after_step(k) is
-  // called after the others' k-th step (progress).
-  void fall_freely(std::size_t first, std::int64_t steps,
-                   const std::function<void(std::int64_t)>& after_step = {});
 
   const SimulationSettings& settings() const { return settings_; }
   // The instruction set of the pair kernel (default_kernel_isa(): fixed at construction).
@@ -128,9 +117,6 @@ class Simulation {
   // scratch (with its spatial sort), the wall lists and the first forces. It is what LAMMPS does in
   // a run's set-up, outside its "Loop time"; a diagnostic, not part of the state.
   double setup_seconds() const { return setup_seconds_; }
-  // Steps in which this object stepped nothing, every bead falling in closed form (fall_freely
-  // with no other bead): a rate leaves them out. A diagnostic, not part of the state.
-  std::int64_t free_fall_steps() const { return free_fall_steps_; }
 
   SimulationState state() const;
   // Continues from `state`; the walls' friction stays that of this simulation's settings.
@@ -138,7 +124,6 @@ class Simulation {
 
  private:
   void rebuild_neighbors();
-  void move_walls();  // one step's motion of the plane walls
   // Forces and torques of the current positions; with closing_kick = dt/2 (inside step()) also
   // velocity Verlet's second half kick with them. Its steps are in force_step.cpp.
   void compute_forces(double closing_kick = 0.0);
@@ -219,8 +204,6 @@ class Simulation {
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
-  std::int64_t free_fall_steps_ = 0;
-  std::size_t beads_listed_ = 0;  // beads at the last neighbour list; later ones are unlisted
   bool forces_valid_ = false;
   bool stepped_ = false;  // setup_seconds_ is measured (by the first step)
   double setup_seconds_ = 0.0;
