@@ -50,9 +50,10 @@ PaperScale paper_scale(const std::string& name);
 PaperScale restrict_scale(PaperScale scale, const std::vector<double>& diameters,
                           const std::vector<double>& mu_w);
 
-// The engine's measured speed assumed by default (bench/README.md: 1.27e7 particle-steps/s per
-// core at 20000 beads on an AVX-512 core); a dry run takes another machine's (--rate).
-inline constexpr double kParticleStepsPerCoreSecond = 1.27e7;
+// The engine's measured speed assumed by default: the reference work of bench/README.md (the
+// sheared 20000-bead column) on one thread of the project's 2-core AMD EPYC with AVX-512,
+// 2.0e7 particle-steps/s on 2026-12-24 (median of 5). A dry run takes another machine's (--rate).
+inline constexpr double kParticleStepsPerCoreSecond = 2.0e7;
 inline constexpr double kDtTau = 1e-4;  // the `paper` preset's dt, in each bead's tau
 
 struct StageEstimate {
