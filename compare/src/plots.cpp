@@ -52,7 +52,9 @@ std::string point_title(const PointResult& p) {
   else
     std::snprintf(deviation, sizeof deviation, " (RMS deviation %.1f%%, one seed)",
                   100 * dev.value);
-  return "mu_w = " + g(p.mu_w) + ", d = " + g(p.diameter) + ", R/d = " + r + ": " +
+  // Two lines (gnuplot's "\n" in a double-quoted string), so that the panels of a multiplot do
+  // not run into each other's titles.
+  return "mu_w = " + g(p.mu_w) + ", d = " + g(p.diameter) + ", R/d = " + r + ":\\n" +
          p.analysis.verdict + deviation;
 }
 
@@ -112,7 +114,7 @@ std::string profile_panel(PlotFiles& files, std::size_t i, const PointResult& p,
   }
   std::ostringstream gp;
   const std::string s = stem;
-  gp << "set title '" << point_title(p) << "'\n";
+  gp << "set title \"" << point_title(p) << "\"\n";
   double top = 0.0;
   for (std::size_t k = 0; k < c.data.sigma_zz.size(); ++k)
     top = std::max(top, (c.data.sigma_zz[k] + (c.data.sigma.empty() ? 0.0 : c.data.sigma[k])) * d);
