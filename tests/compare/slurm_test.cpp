@@ -70,8 +70,11 @@ Strings sweep_args(const std::string& mu, int seeds, bool long_cases) {
                "--no-plots",
                "--format",
                "csv"};
-  const Strings settle = long_cases ? Strings{"--dem-set", "settle.max_time=60", "--dem-set",
-                                              "settle.ke_threshold=1e-9"}
+  // A long case still runs when a test signals it a second or two after it started: 400 tau of
+  // settling (about 1e6 steps, 5.6 s on an AVX-512 core of 2026) to a threshold no column
+  // reaches, so that its length does not depend on how soon this one comes to rest.
+  const Strings settle = long_cases ? Strings{"--dem-set", "settle.max_time=400", "--dem-set",
+                                              "settle.ke_threshold=1e-30"}
                                     : Strings{"--dem-set", "settle.max_time=4"};
   args.insert(args.end(), settle.begin(), settle.end());
   return args;
