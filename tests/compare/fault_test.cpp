@@ -55,7 +55,9 @@ std::vector<std::string> sweep_args(const fs::path& results) {
           "--dem-set",
           "pour.volume_fraction=0.3",
           "--dem-set",
-          "settle.max_time=4",
+          "settle.max_time=60",  // to a threshold no column reaches: each dem lives about 2 s
+          "--dem-set",
+          "settle.ke_threshold=1e-30",
           "--dem-set",
           "motion.duration=1",
           "--dem-set",
@@ -121,7 +123,8 @@ TEST(FaultsInASweep, RerunAfterAKilledDemGivesTheUndisturbedTable) {
   const std::string calm = read(dir / "calm" / "table.csv");
   ASSERT_NE(calm.find("\n0.6,"), std::string::npos) << calm;
 
-  // Kill one running dem, chosen at random, a random 0.2-1.5 s after it is seen.
+  // Kill one running dem, chosen at random, a random 0.1-0.7 s after it is seen (each lives about
+  // 2 s on an AVX-512 core of 2026; one that ended meanwhile is passed over for the next).
   const pid_t compare = start(sweep_args(dir / "hit"), dir / "hit.log");
   pid_t killed = -1;
   const auto give_up = std::chrono::steady_clock::now() + 120s;
@@ -134,7 +137,7 @@ TEST(FaultsInASweep, RerunAfterAKilledDemGivesTheUndisturbedTable) {
     const pid_t victim =
         dems[std::uniform_int_distribution<std::size_t>(0, dems.size() - 1)(random)];
     std::this_thread::sleep_for(
-        std::chrono::milliseconds(std::uniform_int_distribution<int>(200, 1500)(random)));
+        std::chrono::milliseconds(std::uniform_int_distribution<int>(100, 700)(random)));
     if (kill(victim, SIGKILL) == 0) killed = victim;
   }
   ASSERT_GT(killed, 0) << "no dem of the sweep was caught running";
