@@ -54,7 +54,7 @@ Simulation::ActiveWalls Simulation::renew_wall_contacts() {
   return active;
 }
 
-void Simulation::compute_forces(double closing_kick) {
+void Simulation::compute_forces(double closing_kick, bool drift_next) {
   select_contacts();
   const ActiveWalls walls = renew_wall_contacts();
   PairList& pl = neighbors_.pairs();
@@ -63,15 +63,16 @@ void Simulation::compute_forces(double closing_kick) {
   if (pl.output.size() != pl.output_size())
     pl.output.assign(pl.output_size(), PairList::Output{});
   with_bead_sizes(equal_beads_, particles_,
-                  [&](const auto& sizes) { evaluate_forces(sizes, walls, closing_kick); });
+                  [&](const auto& sizes) { evaluate_forces(sizes, walls, closing_kick, drift_next); });
   forces_valid_ = true;
+  drifted_ = drift_next;
 }
 
 // The hot loops use raw pointers, taken once by each thread: a store through a double may alias
 // the std::vectors' own pointers, and would make the compiler load each again after it (and the
 // region's shared variables too, which it reaches by reference).
 struct Simulation::ForceViews {
-  const Vec3* x;
+  Vec3* x;
   Vec3* v;
   Vec3* w;
   Vec3* force_on;
@@ -84,8 +85,10 @@ struct Simulation::ForceViews {
   double* pair_shear;
   PairList::Output* pair_output;
   const std::uint8_t* wall_records;
+  const Vec3* x_build;
 
-  ForceViews(Particles& p, PairList& pl, const std::vector<std::uint8_t>& walls)
+  ForceViews(Particles& p, PairList& pl, const std::vector<std::uint8_t>& walls,
+             const std::vector<Vec3>& position_at_build)
       : x(p.position.data()),
         v(p.velocity.data()),
         w(p.angular_velocity.data()),
@@ -98,7 +101,8 @@ struct Simulation::ForceViews {
         incoming_pair(pl.incoming_pair.data()),
         pair_shear(pl.shear.lanes()),
         pair_output(pl.output.data()),
-        wall_records(walls.data()) {}
+        wall_records(walls.data()),
+        x_build(position_at_build.data()) {}
 };
 
 // One thread's part of a force evaluation: the steps a block of rows and a bead go through.
@@ -114,10 +118,15 @@ struct Simulation::ForceStep {
   const double closing_kick;
   const decltype(std::declval<const Sizes&>().per_mass(0.0)) kick_per_mass;
   const decltype(std::declval<const Sizes&>().per_inertia(0.0)) kick_per_inertia;
+  // The next step's drift after each closing kick (Simulation::run), as Simulation::step forms it.
+  const bool drift_next;
+  const decltype(std::declval<const Sizes&>().per_mass(0.0)) inverse_mass;
+  const decltype(std::declval<const Sizes&>().per_inertia(0.0)) inverse_inertia;
 
-  ForceStep(Simulation& s, const ActiveWalls& active, const Sizes& bead_sizes, double kick)
+  ForceStep(Simulation& s, const ActiveWalls& active, const Sizes& bead_sizes, double kick,
+            bool drift)
       : sim(s),
-        view(s.particles_, s.neighbors_.pairs(), s.wall_records_),
+        view(s.particles_, s.neighbors_.pairs(), s.wall_records_, s.position_at_build_),
         walls(active),
         sizes(bead_sizes),
         law(s.settings_.contact),
@@ -125,7 +134,10 @@ struct Simulation::ForceStep {
         dt(s.settings_.dt),
         closing_kick(kick),
         kick_per_mass(bead_sizes.per_mass(kick)),
-        kick_per_inertia(bead_sizes.per_inertia(kick)) {}
+        kick_per_inertia(bead_sizes.per_inertia(kick)),
+        drift_next(drift && kick != 0.0),
+        inverse_mass(bead_sizes.per_mass(1.0)),
+        inverse_inertia(bead_sizes.per_inertia(1.0)) {}
 
   // The contacts of rows [first, last) into the batch's lanes (contact block_first + q in lane q,
   // PairList), evaluated with their history in place (the open pairs get zeros there).
@@ -151,7 +163,10 @@ struct Simulation::ForceStep {
   // cache; the others wait in `deferred` for the barrier.
   SILOSCOPE_HOT_INLINE void scatter(const ContactBatch& batch, std::size_t first, std::size_t last,
                                     std::uint32_t block_first, std::uint32_t own_first_contact,
-                                    std::vector<std::uint32_t>& deferred) const {
+                                    std::vector<std::uint32_t>& deferred,
+                                    detail::DriftExtent& drift_extent) const {
+    // (A local extent stays in registers: the state's stores could alias the caller's.)
+    detail::DriftExtent extent = drift_extent;
     const ContactBatch::Columns out = batch.columns();
     for (std::size_t i = first; i < last; ++i) {
       Vec3 f = sizes.mass(i) * g;
@@ -166,20 +181,22 @@ struct Simulation::ForceStep {
       // Incoming pairs are listed in pair order, so the first is the earliest row's.
       const std::uint32_t q0 = view.incoming_start[i];
       if (q0 == view.incoming_start[i + 1] || view.incoming_pair[q0] >= own_first_contact) {
-        gather_with_walls_and_kick(i, f, t);
+        gather_with_walls_and_kick(i, f, t, extent);
       } else {
         view.force_on[i] = f;
         view.torque_on[i] = t;
         deferred.push_back(static_cast<std::uint32_t>(i));
       }
     }
+    drift_extent = extent;
   }
 
   // Pass 2 for bead i, given the sums of its own row: the results of its pairs as partner j (its
   // incoming entries, in pair order) and its wall contacts; then the kick, while the bead is in
-  // cache. No pair reads the bead's velocity after this: its own row is done, and its incoming
-  // pairs, the only other rows that have it as partner, are done before pass 2.
-  SILOSCOPE_HOT_INLINE void gather_with_walls_and_kick(std::size_t i, Vec3 f, Vec3 t) const {
+  // cache. No pair reads the bead's position or velocity after this: its own row is done, and its
+  // incoming pairs, the only other rows that have it as partner, are done before pass 2.
+  SILOSCOPE_HOT_INLINE void gather_with_walls_and_kick(std::size_t i, Vec3 f, Vec3 t,
+                                                       detail::DriftExtent& drift_extent) const {
     for (std::uint32_t q = view.incoming_start[i]; q < view.incoming_start[i + 1]; ++q) {
       const PairList::Output& result = view.pair_output[view.incoming_pair[q]];
       f -= result.force;
@@ -188,9 +205,12 @@ struct Simulation::ForceStep {
     // (Most beads are far from every wall: one byte tells.)
     const std::size_t walls_near = walls.count != 0 && view.wall_records[i] != 0 ? walls.count : 0;
     for (std::size_t e = 0; e < walls_near; ++e) add_wall_contact(e, i, f, t);
-    view.force_on[i] = f;
-    view.torque_on[i] = t;
-    kick(i, f, t);
+    // The stored forces are read by the next step's drift, which then comes next here.
+    if (!drift_next) {
+      view.force_on[i] = f;
+      view.torque_on[i] = t;
+    }
+    kick(i, f, t, drift_extent);
   }
 
   // Bead i against active wall e: the wall is the contact partner j with infinite mass
@@ -228,17 +248,22 @@ struct Simulation::ForceStep {
     t += vec3(c.torque);
   }
 
-  // Velocity Verlet's second half kick, within a step (closing_kick = dt/2).
-  SILOSCOPE_HOT_INLINE void kick(std::size_t i, const Vec3& f, const Vec3& t) const {
+  // Velocity Verlet's second half kick, within a step (closing_kick = dt/2); then, if asked, the
+  // next step's first half kick and drift.
+  SILOSCOPE_HOT_INLINE void kick(std::size_t i, const Vec3& f, const Vec3& t,
+                                 detail::DriftExtent& drift_extent) const {
     if (closing_kick == 0.0) return;
     view.v[i] += kick_per_mass(i) * f;
     view.w[i] += kick_per_inertia(i) * t;
+    if (drift_next)
+      detail::open_and_drift(i, view.x[i], view.v[i], view.w[i], f, t, view.x_build[i], closing_kick,
+                             dt, inverse_mass, inverse_inertia, drift_extent);
   }
 };
 
 template <class Sizes>
-void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls,
-                                 double closing_kick) {
+void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, double closing_kick,
+                                 bool drift_next) {
   const std::size_t n = particles_.size();
   // Rows go in fixed blocks, whatever the thread count: a block's contact list is gathered into
   // lanes (ContactBatch), evaluated a SIMD vector at a time with its history in place, and
@@ -250,9 +275,12 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls,
   if (workspaces_.size() < team)
     workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}});
   balance_.prepare(team, blocks);
-#pragma omp parallel num_threads(static_cast <int>(team))
+  double max_displacement_sq = 0.0, max_speed_sq = 0.0;
+#pragma omp parallel num_threads(static_cast <int>(team)) \
+    reduction(max : max_displacement_sq, max_speed_sq)
   {
-    const ForceStep<Sizes> step(*this, walls, sizes, closing_kick);
+    const ForceStep<Sizes> step(*this, walls, sizes, closing_kick, drift_next);
+    detail::DriftExtent drift_extent;  // of this thread's beads
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     ForceWorkspace& workspace = workspaces_[thread];
     // balance_ gives range r of blocks to thread r (and, should the team be smaller than asked,
@@ -273,19 +301,25 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls,
         const std::size_t last = std::min(n, first + kRows);
         const std::uint32_t block_first = step.view.contact_start[first];
         step.fill_and_evaluate(workspace.batch, first, last, block_first);
-        step.scatter(workspace.batch, first, last, block_first, own_first_contact, deferred);
+        step.scatter(workspace.batch, first, last, block_first, own_first_contact, deferred,
+                     drift_extent);
       }
       balance_.record(range, omp_get_wtime() - started);
     }
 #pragma omp barrier
     // Every row's pass 1 is done.
     const double resumed = omp_get_wtime();
+    detail::DriftExtent deferred_extent;
     for (const std::uint32_t i : deferred)
-      step.gather_with_walls_and_kick(i, step.view.force_on[i], step.view.torque_on[i]);
+      step.gather_with_walls_and_kick(i, step.view.force_on[i], step.view.torque_on[i],
+                                      deferred_extent);
     // The balance counts this thread's work on both sides of the barrier, not its wait.
     balance_.record(thread, omp_get_wtime() - resumed);
+    max_displacement_sq = std::max(drift_extent.displacement_sq, deferred_extent.displacement_sq);
+    max_speed_sq = std::max(drift_extent.speed_sq, deferred_extent.speed_sq);
   }
   balance_.end_step();
+  drifted_extent_ = {max_speed_sq, max_displacement_sq};
 }
 
 }  // namespace siloscope::dem

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -187,8 +188,18 @@ bool Protocol::advance_to(std::int64_t end_step, const std::string& stage,
   const std::int64_t checkpoint_every =
       checkpoint_interval_ > 0 ? std::max<std::int64_t>(1, steps_of(checkpoint_interval_)) : 0;
   const std::int64_t start = sim_.step_index();
+  // The next step at which something looks at the state: a multiple of `every`, or never (0).
+  const auto next_multiple = [](std::int64_t now, std::int64_t every) {
+    return every > 0 ? (now / every + 1) * every : std::numeric_limits<std::int64_t>::max();
+  };
   while (sim_.step_index() < end_step) {
-    sim_.step();
+    // The steps up to it go as one run (Simulation::run: the same bits, faster).
+    const std::int64_t now = sim_.step_index();
+    const std::int64_t since_stage = now - position_.stage_start_step;
+    const std::int64_t next = std::min({end_step, next_multiple(now, sample_every),
+                                        next_multiple(now, frame_every),
+                                        position_.stage_start_step + next_multiple(since_stage, check)});
+    sim_.run(next - now);
     const std::int64_t step = sim_.step_index();
     if (step % sample_every == 0) sample();
     if (frame_every && step % frame_every == 0) {

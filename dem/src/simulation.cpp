@@ -3,6 +3,7 @@
 #include "siloscope/dem/simulation.hpp"
 
 #include "siloscope/dem/bead_sizes.hpp"
+#include "siloscope/dem/verlet_drift.hpp"
 
 #include <algorithm>
 #include <array>
@@ -150,7 +151,14 @@ void Simulation::release_pair_results() {
   std::vector<PairList::Output>().swap(neighbors_.pairs().output);
 }
 
-void Simulation::step() {
+void Simulation::step() { advance(false); }
+
+void Simulation::run(std::int64_t steps) {
+  // Each step but the last drifts the beads for the next one inside its force loop.
+  for (std::int64_t s = 0; s < steps; ++s) advance(s + 1 < steps);
+}
+
+void Simulation::advance(bool drift_next) {
   if (!stepped_) {
     const double started = omp_get_wtime();
     if (!forces_valid_) compute_forces();
@@ -159,57 +167,57 @@ void Simulation::step() {
   } else if (!forces_valid_) {
     compute_forces();  // beads were added (a pour's insertion): part of the stepping
   }
-  const std::size_t n = particles_.size();
   const double dt = settings_.dt;
   const double half = 0.5 * dt;
-  auto& p = particles_;
-  double max_sq = 0.0;  // largest displacement since the last build, checked every step
-  double max_speed_sq = 0.0;  // of this step's drift, for the contact list's bound
-  // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
-  const auto team = static_cast<std::size_t>(omp_get_max_threads());
-  balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
-#pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_sq, max_speed_sq)
-  {
-    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    const auto members = static_cast<std::size_t>(omp_get_num_threads());
-    // Raw pointers, taken by each thread (as in the force loop: no reloads of the vectors' data
-    // pointers per bead).
-    Vec3* const x = p.position.data();
-    Vec3* const v = p.velocity.data();
-    Vec3* const w = p.angular_velocity.data();
-    const Vec3* const f = p.force.data();
-    const Vec3* const t = p.torque.data();
-    const Vec3* const x_build = position_at_build_.data();
-    with_bead_sizes(equal_beads_, p, [&](const auto& sizes) SILOSCOPE_HOT_LAMBDA {
-      const auto inverse_mass = sizes.per_mass(1.0);
-      const auto inverse_inertia = sizes.per_inertia(1.0);
-      for (std::size_t range = thread; range < team; range += members) {
-        const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
-        for (std::size_t i = balance_.begin(range) * kRowsPerBlock; i < end; ++i) {
-          v[i] += half * inverse_mass(i) * f[i];
-          w[i] += half * inverse_inertia(i) * t[i];
-          x[i] += dt * v[i];
-          max_speed_sq = std::max(max_speed_sq, v[i].squaredNorm());
-          max_sq = std::max(max_sq, (x[i] - x_build[i]).squaredNorm());
+  detail::DriftExtent extent;
+  if (drifted_) {
+    extent = drifted_extent_;  // the last force loop drifted the beads already
+  } else {
+    const std::size_t n = particles_.size();
+    auto& p = particles_;
+    double max_displacement_sq = 0.0, max_speed_sq = 0.0;
+    // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
+    const auto team = static_cast<std::size_t>(omp_get_max_threads());
+    balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
+#pragma omp parallel num_threads(static_cast<int>(team)) reduction(max : max_displacement_sq, max_speed_sq)
+    {
+      const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+      const auto members = static_cast<std::size_t>(omp_get_num_threads());
+      // Raw pointers, taken by each thread (as in the force loop: no reloads of the vectors' data
+      // pointers per bead).
+      Vec3* const x = p.position.data();
+      Vec3* const v = p.velocity.data();
+      Vec3* const w = p.angular_velocity.data();
+      const Vec3* const f = p.force.data();
+      const Vec3* const t = p.torque.data();
+      const Vec3* const x_build = position_at_build_.data();
+      detail::DriftExtent own;
+      with_bead_sizes(equal_beads_, p, [&](const auto& sizes) SILOSCOPE_HOT_LAMBDA {
+        const auto inverse_mass = sizes.per_mass(1.0);
+        const auto inverse_inertia = sizes.per_inertia(1.0);
+        for (std::size_t range = thread; range < team; range += members) {
+          const std::size_t end = std::min(n, balance_.end(range) * kRowsPerBlock);
+          for (std::size_t i = balance_.begin(range) * kRowsPerBlock; i < end; ++i)
+            detail::open_and_drift(i, x[i], v[i], w[i], f[i], t[i], x_build[i], half, dt,
+                                   inverse_mass, inverse_inertia, own);
         }
-      }
-    });
+      });
+      max_displacement_sq = own.displacement_sq;
+      max_speed_sq = own.speed_sq;
+    }
+    extent = {max_speed_sq, max_displacement_sq};
   }
   for (Wall& wall : settings_.walls) {
     // Planes move with their velocity; the cylinder's geometry is invariant along its axis.
     if (wall.kind != WallKind::kCylinder) wall.position += dt * wall.velocity.z();
   }
   const double trigger = 0.5 * settings_.skin;
-  if (max_sq > trigger * trigger) needs_rebuild_ = true;
-  contact_drift_ += dt * std::sqrt(max_speed_sq) + contact_rounding_per_step_;
-  compute_forces(half);  // and the second half kick
+  if (extent.displacement_sq > trigger * trigger) needs_rebuild_ = true;
+  contact_drift_ += dt * std::sqrt(extent.speed_sq) + contact_rounding_per_step_;
+  compute_forces(half, drift_next);  // and the second half kick (and the next drift)
   time_ += dt;
   ++step_;
   if (settings_.finite_check_every > 0 && step_ % settings_.finite_check_every == 0) check_finite();
-}
-
-void Simulation::run(std::int64_t steps) {
-  for (std::int64_t s = 0; s < steps; ++s) step();
 }
 
 void Simulation::check_finite() const {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <string>
 
 #include "siloscope/dem/simulation.hpp"
 
@@ -234,6 +235,59 @@ TEST(Engine, SameSeedAndThreadsGiveBitIdenticalResults) {
     ASSERT_EQ(first[i], three[i]) << i;
     ASSERT_EQ(first[i], nested[i]) << i;
   }
+}
+
+// run() drifts the beads for the next step inside each force loop but the last; step() drifts
+// them in a pass of its own. Both must give the same bits, for either bead-size path and for a
+// team whose boundaries defer gathers to the barrier, through list rebuilds, re-sorts and a
+// moving wall, and the state between runs must be whole (velocities at the step, forces of it).
+TEST(Engine, RunGivesTheBitsOfSingleSteps) {
+  // (Equal beads on a team of 3, beads of two sizes on 1 thread.)
+  for (const auto& [radius, threads] : {std::pair{0.5, 3}, std::pair{0.47, 1}}) {
+    {
+      omp_set_num_threads(threads);
+      Simulation stepped = cloud(300, 0.3, 2, 3, 1.0 / 16.0, radius, 0.91);
+      Simulation chunked = cloud(300, 0.3, 2, 3, 1.0 / 16.0, radius, 0.91);
+      if (radius != 0.5) {  // one smaller bead, far above: the per-bead path
+        stepped.add_particle(Vec3(0, 0, 500), Vec3::Zero(), 0.25, 0.125);
+        chunked.add_particle(Vec3(0, 0, 500), Vec3::Zero(), 0.25, 0.125);
+      }
+      for (Simulation* sim : {&stepped, &chunked}) sim->wall(WallKind::kFloor).velocity = Vec3(0, 0, 0.02);
+      std::vector<std::int64_t> chunks = {1, 2, 7, 990, 4000, 15000};
+      chunks.resize(chunks.size() + 20, 500);  // while beads land: some touch the floor at an end
+      double floor_load = 0.0;
+      for (const std::int64_t steps : chunks) {
+        for (std::int64_t s = 0; s < steps; ++s) stepped.step();
+        chunked.run(steps);
+        const std::string where = "radius " + std::to_string(radius) + ", " +
+                                  std::to_string(threads) + " threads, step " +
+                                  std::to_string(chunked.step_index());
+        ASSERT_EQ(stepped.step_index(), chunked.step_index());
+        ASSERT_EQ(stepped.rebuild_count(), chunked.rebuild_count()) << where;
+        ASSERT_EQ(stepped.contact_selection_count(), chunked.contact_selection_count()) << where;
+        const Particles& a = stepped.particles();
+        const Particles& b = chunked.particles();
+        ASSERT_EQ(a.id, b.id) << where;
+        ASSERT_EQ(a.position, b.position) << where;
+        ASSERT_EQ(a.velocity, b.velocity) << where;
+        ASSERT_EQ(a.angular_velocity, b.angular_velocity) << where;
+        ASSERT_EQ(a.force, b.force) << where;
+        ASSERT_EQ(a.torque, b.torque) << where;
+        ASSERT_EQ(stepped.wall(WallKind::kFloor).position, chunked.wall(WallKind::kFloor).position);
+        ASSERT_EQ(stepped.wall_load(WallKind::kFloor).force, chunked.wall_load(WallKind::kFloor).force)
+            << where;
+        floor_load = std::max(floor_load, chunked.wall_load(WallKind::kFloor).force.norm());
+      }
+      // The beads fell onto the floor and each other, the lists were built and the beads
+      // re-sorted many times.
+      EXPECT_GT(chunked.rebuild_count(), 20) << radius << " " << threads;
+      std::size_t touching = 0;
+      chunked.for_each_pair_contact([&](const PairContactView&) { ++touching; });
+      EXPECT_GT(touching, 0u) << radius << " " << threads;
+      EXPECT_GT(floor_load, 0.0) << radius << " " << threads;
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
 }
 
 TEST(Engine, NonFiniteStateIsAClearError) {

@@ -12,6 +12,7 @@
 #include "siloscope/dem/neighbor_list.hpp"
 #include "siloscope/dem/particles.hpp"
 #include "siloscope/dem/thread_balance.hpp"
+#include "siloscope/dem/verlet_drift.hpp"
 #include "siloscope/dem/walls.hpp"
 
 namespace siloscope::dem {
@@ -69,6 +70,8 @@ class Simulation {
                             const Vec3& angular_velocity = Vec3::Zero());
 
   void step();
+  // `steps` steps: the same bits as as many step() calls, faster (each step but the last drifts
+  // the beads for the next one inside its force loop, while they are in cache).
   void run(std::int64_t steps);
 
   const SimulationSettings& settings() const { return settings_; }
@@ -126,7 +129,12 @@ class Simulation {
   void rebuild_neighbors();
   // Forces and torques of the current positions; with closing_kick = dt/2 (inside step()) also
   // velocity Verlet's second half kick with them. Its steps are in force_step.cpp.
-  void compute_forces(double closing_kick = 0.0);
+  // With drift_next as well, each bead's opening half kick and drift of the next step right after
+  // its closing kick (the state between the two steps is then never formed).
+  void compute_forces(double closing_kick = 0.0, bool drift_next = false);
+  // One velocity Verlet step; drift_next as compute_forces (only run() asks for it, never for its
+  // last step, so the state seen between calls is always whole).
+  void advance(bool drift_next);
   // The neighbour list rebuilt when a bead moved skin/2, else the contact list selected again
   // when a left-out pair may have closed its gap.
   void select_contacts();
@@ -144,7 +152,8 @@ class Simulation {
   struct ForceStep;
   // Pass 1 and 2 of the force loop over the threads, for the beads' sizes (bead_sizes.hpp).
   template <class Sizes>
-  void evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, double closing_kick);
+  void evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, double closing_kick,
+                       bool drift_next);
   void check_finite() const;
   // Sets equal_beads_ from the particles (after any change to them).
   void find_equal_beads();
@@ -204,6 +213,10 @@ class Simulation {
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool needs_rebuild_ = true;
+  // The beads hold the next step's positions and half-step velocities (inside run() only), and
+  // the extent of that drift.
+  bool drifted_ = false;
+  detail::DriftExtent drifted_extent_;
   bool forces_valid_ = false;
   bool stepped_ = false;  // setup_seconds_ is measured (by the first step)
   double setup_seconds_ = 0.0;
