@@ -49,7 +49,8 @@ Simulation::ActiveWalls Simulation::renew_wall_contacts() {
     const std::size_t k = active.index[e];
     active.law[e] = settings_.contact;
     active.law[e].mu = settings_.walls[k].mu;
-    active.record_of[e] = wall_contacts_[k].record_of.data();
+    active.bead[e] = wall_contacts_[k].bead.data();
+    active.records[e] = static_cast<std::uint32_t>(wall_contacts_[k].bead.size());
   }
   return active;
 }
@@ -103,6 +104,16 @@ struct Simulation::ForceViews {
         pair_output(pl.output.data()),
         wall_records(walls.data()),
         x_build(position_at_build.data()) {}
+};
+
+// What a thread carries along one ascending sequence of gathered beads (those gathered at once,
+// or those deferred to the barrier): the extent of the next step's drift so far, and per active
+// wall the first record not yet passed. A wall's records are in bead order, so walking them
+// with the beads finds each bead's record in a stream rather than by a look-up per bead (at
+// 2e6 beads that look-up missed the cache for nearly every bead near a wall).
+struct GatherSequence {
+  detail::DriftExtent drift_extent;
+  std::array<std::uint32_t, kWallCount> wall_cursor{};
 };
 
 // One thread's part of a force evaluation: the steps a block of rows and a bead go through.
@@ -164,9 +175,9 @@ struct Simulation::ForceStep {
   SILOSCOPE_HOT_INLINE void scatter(const ContactBatch& batch, std::size_t first, std::size_t last,
                                     std::uint32_t block_first, std::uint32_t own_first_contact,
                                     std::vector<std::uint32_t>& deferred,
-                                    detail::DriftExtent& drift_extent) const {
-    // (A local extent stays in registers: the state's stores could alias the caller's.)
-    detail::DriftExtent extent = drift_extent;
+                                    GatherSequence& gathered) const {
+    // (A local copy stays in registers: the state's stores could alias the caller's.)
+    GatherSequence sequence = gathered;
     const ContactBatch::Columns out = batch.columns();
     for (std::size_t i = first; i < last; ++i) {
       Vec3 f = sizes.mass(i) * g;
@@ -181,14 +192,23 @@ struct Simulation::ForceStep {
       // Incoming pairs are listed in pair order, so the first is the earliest row's.
       const std::uint32_t q0 = view.incoming_start[i];
       if (q0 == view.incoming_start[i + 1] || view.incoming_pair[q0] >= own_first_contact) {
-        gather_with_walls_and_kick(i, f, t, extent);
+        gather_with_walls_and_kick(i, f, t, sequence);
       } else {
         view.force_on[i] = f;
         view.torque_on[i] = t;
         deferred.push_back(static_cast<std::uint32_t>(i));
       }
     }
-    drift_extent = extent;
+    gathered = sequence;
+  }
+
+  // A sequence starting at bead `first`: each wall's cursor at its first record from there.
+  GatherSequence start_sequence(std::size_t first) const {
+    GatherSequence sequence;
+    for (std::size_t e = 0; e < walls.count; ++e)
+      sequence.wall_cursor[e] = static_cast<std::uint32_t>(
+          std::lower_bound(walls.bead[e], walls.bead[e] + walls.records[e], first) - walls.bead[e]);
+    return sequence;
   }
 
   // Pass 2 for bead i, given the sums of its own row: the results of its pairs as partner j (its
@@ -196,28 +216,34 @@ struct Simulation::ForceStep {
   // cache. No pair reads the bead's position or velocity after this: its own row is done, and its
   // incoming pairs, the only other rows that have it as partner, are done before pass 2.
   SILOSCOPE_HOT_INLINE void gather_with_walls_and_kick(std::size_t i, Vec3 f, Vec3 t,
-                                                       detail::DriftExtent& drift_extent) const {
+                                                       GatherSequence& sequence) const {
     for (std::uint32_t q = view.incoming_start[i]; q < view.incoming_start[i + 1]; ++q) {
       const PairList::Output& result = view.pair_output[view.incoming_pair[q]];
       f -= result.force;
       t -= result.partner_torque;
     }
     // (Most beads are far from every wall: one byte tells.)
-    const std::size_t walls_near = walls.count != 0 && view.wall_records[i] != 0 ? walls.count : 0;
-    for (std::size_t e = 0; e < walls_near; ++e) add_wall_contact(e, i, f, t);
+    const std::uint8_t near = view.wall_records[i];
+    if (near != 0) {
+      for (std::size_t e = 0; e < walls.count; ++e) {
+        if (!(near & (1u << walls.index[e]))) continue;  // too far from it to touch before the next list
+        std::uint32_t& record = sequence.wall_cursor[e];
+        while (walls.bead[e][record] < i) ++record;  // records of the other sequence's beads
+        add_wall_contact(e, i, record, f, t);
+      }
+    }
     // The stored forces are read by the next step's drift, which then comes next here.
     if (!drift_next) {
       view.force_on[i] = f;
       view.torque_on[i] = t;
     }
-    kick(i, f, t, drift_extent);
+    kick(i, f, t, sequence.drift_extent);
   }
 
   // Bead i against active wall e: the wall is the contact partner j with infinite mass
   // (docs/physics.md, Walls), through the pairs' own contact path (contact_on_sphere).
-  SILOSCOPE_HOT_INLINE void add_wall_contact(std::size_t e, std::size_t i, Vec3& f, Vec3& t) const {
-    const std::int32_t record = walls.record_of[e][i];
-    if (record < 0) return;  // too far from the wall to touch it before the next list
+  SILOSCOPE_HOT_INLINE void add_wall_contact(std::size_t e, std::size_t i, std::uint32_t record,
+                                              Vec3& f, Vec3& t) const {
     const std::size_t k = walls.index[e];
     WallContactList& list = sim.wall_contacts_[k];
     const Wall& wall = sim.settings_.walls[k];
@@ -280,7 +306,7 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, d
     reduction(max : max_displacement_sq, max_speed_sq)
   {
     const ForceStep<Sizes> step(*this, walls, sizes, closing_kick, drift_next);
-    detail::DriftExtent drift_extent;  // of this thread's beads
+    detail::DriftExtent drift_extent;  // of this thread's beads gathered before the barrier
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     ForceWorkspace& workspace = workspaces_[thread];
     // balance_ gives range r of blocks to thread r (and, should the team be smaller than asked,
@@ -296,23 +322,28 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, d
                         own_blocks_end = balance_.end(range);
       if (own_blocks_begin >= own_blocks_end) continue;
       const std::uint32_t own_first_contact = step.view.contact_start[own_blocks_begin * kRows];
+      GatherSequence gathered = step.start_sequence(own_blocks_begin * kRows);
       for (std::size_t b = own_blocks_begin; b < own_blocks_end; ++b) {
         const std::size_t first = b * kRows;
         const std::size_t last = std::min(n, first + kRows);
         const std::uint32_t block_first = step.view.contact_start[first];
         step.fill_and_evaluate(workspace.batch, first, last, block_first);
         step.scatter(workspace.batch, first, last, block_first, own_first_contact, deferred,
-                     drift_extent);
+                     gathered);
       }
+      drift_extent.speed_sq = std::max(drift_extent.speed_sq, gathered.drift_extent.speed_sq);
+      drift_extent.displacement_sq =
+          std::max(drift_extent.displacement_sq, gathered.drift_extent.displacement_sq);
       balance_.record(range, omp_get_wtime() - started);
     }
 #pragma omp barrier
     // Every row's pass 1 is done.
     const double resumed = omp_get_wtime();
-    detail::DriftExtent deferred_extent;
+    GatherSequence after_barrier = step.start_sequence(deferred.empty() ? 0 : deferred.front());
     for (const std::uint32_t i : deferred)
       step.gather_with_walls_and_kick(i, step.view.force_on[i], step.view.torque_on[i],
-                                      deferred_extent);
+                                      after_barrier);
+    const detail::DriftExtent& deferred_extent = after_barrier.drift_extent;
     // The balance counts this thread's work on both sides of the barrier, not its wait.
     balance_.record(thread, omp_get_wtime() - resumed);
     max_displacement_sq = std::max(drift_extent.displacement_sq, deferred_extent.displacement_sq);

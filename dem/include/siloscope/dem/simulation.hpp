@@ -143,7 +143,8 @@ class Simulation {
     std::size_t count = 0;
     std::array<std::size_t, kWallCount> index{};
     std::array<ContactParameters, kWallCount> law{};  // the pairs' law with the wall's mu
-    std::array<const std::int32_t*, kWallCount> record_of{};
+    std::array<const std::uint32_t*, kWallCount> bead{};  // the beads with records, ascending
+    std::array<std::uint32_t, kWallCount> records{};
   };
   // The wall lists built again when stale (a wall switched on or off, or moved skin/2).
   ActiveWalls renew_wall_contacts();
