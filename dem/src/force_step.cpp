@@ -131,6 +131,7 @@ struct Simulation::ForceStep {
   const decltype(std::declval<const Sizes&>().per_inertia(0.0)) kick_per_inertia;
   // The next step's drift after each closing kick (Simulation::run), as Simulation::step forms it.
   const bool drift_next;
+  const bool drift_measures_displacement;
   const decltype(std::declval<const Sizes&>().per_mass(0.0)) inverse_mass;
   const decltype(std::declval<const Sizes&>().per_inertia(0.0)) inverse_inertia;
 
@@ -147,6 +148,7 @@ struct Simulation::ForceStep {
         kick_per_mass(bead_sizes.per_mass(kick)),
         kick_per_inertia(bead_sizes.per_inertia(kick)),
         drift_next(drift && kick != 0.0),
+        drift_measures_displacement(s.drift_measures_displacement()),
         inverse_mass(bead_sizes.per_mass(1.0)),
         inverse_inertia(bead_sizes.per_inertia(1.0)) {}
 
@@ -205,6 +207,7 @@ struct Simulation::ForceStep {
   // A sequence starting at bead `first`: each wall's cursor at its first record from there.
   GatherSequence start_sequence(std::size_t first) const {
     GatherSequence sequence;
+    sequence.drift_extent.measured = drift_measures_displacement;
     for (std::size_t e = 0; e < walls.count; ++e)
       sequence.wall_cursor[e] = static_cast<std::uint32_t>(
           std::lower_bound(walls.bead[e], walls.bead[e] + walls.records[e], first) - walls.bead[e]);
@@ -350,7 +353,7 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, d
     max_speed_sq = std::max(drift_extent.speed_sq, deferred_extent.speed_sq);
   }
   balance_.end_step();
-  drifted_extent_ = {max_speed_sq, max_displacement_sq};
+  drifted_extent_ = {max_speed_sq, max_displacement_sq, drift_measures_displacement()};
 }
 
 }  // namespace siloscope::dem

@@ -49,6 +49,7 @@ void Simulation::rebuild_neighbors() {
   contact_skin_ = next_contact_skin();
   neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr, contact_skin_);
   contact_drift_ = 0.0;
+  build_drift_ = 0.0;
   position_at_build_ = particles_.position;
   rebuild_wall_contacts(sort ? &order : nullptr);
   needs_rebuild_ = false;
@@ -176,6 +177,7 @@ void Simulation::advance(bool drift_next) {
     const std::size_t n = particles_.size();
     auto& p = particles_;
     double max_displacement_sq = 0.0, max_speed_sq = 0.0;
+    const bool measure = drift_measures_displacement();
     // The threads take the rows the force loop's balance gave them (a slower core, fewer rows).
     const auto team = static_cast<std::size_t>(omp_get_max_threads());
     balance_.prepare(team, (n + kRowsPerBlock - 1) / kRowsPerBlock);  // as compute_forces does
@@ -192,6 +194,7 @@ void Simulation::advance(bool drift_next) {
       const Vec3* const t = p.torque.data();
       const Vec3* const x_build = position_at_build_.data();
       detail::DriftExtent own;
+      own.measured = measure;
       with_bead_sizes(equal_beads_, p, [&](const auto& sizes) SILOSCOPE_HOT_LAMBDA {
         const auto inverse_mass = sizes.per_mass(1.0);
         const auto inverse_inertia = sizes.per_inertia(1.0);
@@ -205,19 +208,34 @@ void Simulation::advance(bool drift_next) {
       max_displacement_sq = own.displacement_sq;
       max_speed_sq = own.speed_sq;
     }
-    extent = {max_speed_sq, max_displacement_sq};
+    extent = {max_speed_sq, max_displacement_sq, measure};
   }
   for (Wall& wall : settings_.walls) {
     // Planes move with their velocity; the cylinder's geometry is invariant along its axis.
     if (wall.kind != WallKind::kCylinder) wall.position += dt * wall.velocity.z();
   }
   const double trigger = 0.5 * settings_.skin;
+  const double moved_at_most = dt * std::sqrt(extent.speed_sq) + contact_rounding_per_step_;
+  contact_drift_ += moved_at_most;
+  build_drift_ += moved_at_most;
+  // (0.999: a margin far above the rounding of the displacements.)
+  if (!extent.measured && build_drift_ >= 0.999 * trigger) extent.displacement_sq = largest_displacement_sq();
   if (extent.displacement_sq > trigger * trigger) needs_rebuild_ = true;
-  contact_drift_ += dt * std::sqrt(extent.speed_sq) + contact_rounding_per_step_;
   compute_forces(half, drift_next);  // and the second half kick (and the next drift)
   time_ += dt;
   ++step_;
   if (settings_.finite_check_every > 0 && step_ % settings_.finite_check_every == 0) check_finite();
+}
+
+bool Simulation::drift_measures_displacement() const {
+  return build_drift_ >= 0.25 * settings_.skin;  // half the trigger
+}
+
+double Simulation::largest_displacement_sq() const {
+  double largest = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    largest = std::max(largest, (particles_.position[i] - position_at_build_[i]).squaredNorm());
+  return largest;
 }
 
 void Simulation::check_finite() const {
@@ -324,6 +342,7 @@ void Simulation::restore(const SimulationState& st) {
   // The contact list is every Verlet pair now; it is selected for the current positions before
   // the next evaluation.
   contact_drift_ = std::numeric_limits<double>::infinity();
+  build_drift_ = std::numeric_limits<double>::infinity();
   // Forces of the last evaluation come with the state; evaluating again would add v_t dt to the
   // history a second time.
   forces_valid_ = true;

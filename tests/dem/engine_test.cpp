@@ -290,6 +290,35 @@ TEST(Engine, RunGivesTheBitsOfSingleSteps) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
+// The list is rebuilt at exactly the steps after which some bead is more than skin/2 from its
+// place at the last build, although the drift measures the displacements only once a bound on
+// them (the sum of dt max|v|) has passed half that: a check after every step, by id.
+TEST(NeighborList, RebuiltExactlyWhenABeadMovedHalfTheSkin) {
+  for (const bool chunked : {false, true}) {
+    Simulation sim = cloud(200, 0.3, 3);
+    const double trigger = 0.5 * sim.settings().skin;
+    int rebuilds = 0, checked_steps = 0;
+    std::vector<Vec3> build_before, now;
+    for (int s = 0; s < 12000; ++s) {
+      build_before.assign(sim.particles().size(), Vec3::Zero());
+      for (std::size_t i = 0; i < build_before.size(); ++i)
+        build_before[sim.particles().id[i]] = sim.position_at_build()[i];
+      const std::int64_t count = sim.rebuild_count();
+      if (chunked) sim.run(1); else sim.step();
+      if (s == 0) continue;  // the first step builds the list from scratch
+      double moved = 0.0;
+      now = by_id(sim);
+      for (std::size_t i = 0; i < now.size(); ++i) moved = std::max(moved, (now[i] - build_before[i]).norm());
+      const bool rebuilt = sim.rebuild_count() != count;
+      ASSERT_EQ(rebuilt, moved > trigger) << "step " << s << ": moved " << moved;
+      rebuilds += rebuilt;
+      ++checked_steps;
+    }
+    EXPECT_GE(rebuilds, 10);
+    EXPECT_EQ(checked_steps, 11999);
+  }
+}
+
 TEST(Engine, NonFiniteStateIsAClearError) {
   SimulationSettings s;
   s.finite_check_every = 10;

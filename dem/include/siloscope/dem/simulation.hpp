@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -178,6 +179,15 @@ class Simulation {
   // the list must be selected again before 2 contact_drift_ reaches contact_skin_.
   double contact_drift_ = 0.0;
   double contact_rounding_per_step_ = 0.0;  // added to it per step: the drift's rounding
+  // The same bound since the neighbour build (infinite when unknown, after a restore). While it
+  // stays below half the rebuild trigger (skin/2) no bead can have moved that far, and the drift
+  // skips measuring each bead's displacement (a load of position_at_build_ per bead and step):
+  // the rebuilds come at the same steps.
+  double build_drift_ = std::numeric_limits<double>::infinity();
+  // Whether the next drift measures the displacements; and, for a step that did not, the exact
+  // largest displacement, should the bound have passed the trigger within that one step.
+  bool drift_measures_displacement() const;
+  double largest_displacement_sq() const;
   // Every bead's radius and mass when they are all the same: the force loop and the kicks then
   // use these, and no division per bead (the same bits as per-bead values).
   std::optional<EqualBeads> equal_beads_;

@@ -1,7 +1,7 @@
 // Velocity Verlet's opening half kick and drift of one bead, with the forces of the last
 // evaluation: v += (dt/2) F/m, w += (dt/2) T/I, x += dt v (docs/physics.md, Integration). It also
-// notes the bead's speed and its displacement since the neighbour build, whose largest values
-// decide the lists' renewal. Simulation::step runs it as a pass over all beads; Simulation::run
+// notes the bead's speed and, when its extent asks for it, its displacement since the neighbour
+// build: their largest values decide the lists' renewal. Simulation::step runs it as a pass over all beads; Simulation::run
 // runs it inside the force loop, for the next step, right after a bead's closing kick, while the
 // bead is in cache. Both give it the same values in the same order: the same bits.
 #pragma once
@@ -14,10 +14,11 @@
 namespace siloscope::dem::detail {
 
 // The largest squared speed (of the drift's velocities) and squared displacement since the
-// neighbour build over the beads drifted.
+// neighbour build over the beads drifted; the displacement only when asked for (`measured`).
 struct DriftExtent {
   double speed_sq = 0.0;
   double displacement_sq = 0.0;
+  bool measured = false;
 };
 
 template <class PerMass, class PerInertia>
@@ -29,7 +30,8 @@ SILOSCOPE_HOT_INLINE void open_and_drift(std::size_t i, Vec3& x, Vec3& v, Vec3& 
   w += half * inverse_inertia(i) * t;
   x += dt * v;
   extent.speed_sq = std::max(extent.speed_sq, v.squaredNorm());
-  extent.displacement_sq = std::max(extent.displacement_sq, (x - x_build).squaredNorm());
+  if (extent.measured)
+    extent.displacement_sq = std::max(extent.displacement_sq, (x - x_build).squaredNorm());
 }
 
 }  // namespace siloscope::dem::detail
