@@ -235,7 +235,8 @@ struct Simulation::ForceStep {
         add_wall_contact(e, i, record, f, t);
       }
     }
-    // The stored forces are read by the next step's drift, which then comes next here.
+    // Only the next step's opening half kick reads the stored forces; when it comes right here
+    // (drift_next), they need no store.
     if (!drift_next) {
       view.force_on[i] = f;
       view.torque_on[i] = t;
