@@ -65,7 +65,10 @@ namespace {
 
 using CarriedContact = NeighborList::SeedContact;
 
-// Into `out` (its storage reused: a run selects the contact list every ~50 steps).
+// Into `out` (its storage reused: a run selects the contact list every ~50 steps), in row order.
+// Rows go in chunks over the threads, each chunk's contacts counted first and then written at
+// its own offset, so `out` is the same for any team (at 2e6 beads a serial copy took about a
+// sixth of a selection's time).
 void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* new_to_old,
                      std::size_t n, std::vector<CarriedContact>& out) {
   std::vector<std::uint32_t> old_to_new;
@@ -73,24 +76,41 @@ void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* ne
     old_to_new.resize(n);
     for (std::size_t k = 0; k < n; ++k) old_to_new[(*new_to_old)[k]] = static_cast<std::uint32_t>(k);
   }
-  out.clear();
-  out.reserve(pairs.contact_list_size());  // at most; no growth by doubling
   // Rows exist for the particles present at the last build; ones added since have no history.
   const std::size_t rows = pairs.row_count();
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
-      Vec3 s = pairs.shear.get(k);
-      if (s == Vec3::Zero()) continue;  // (not squaredNorm: a history below 1e-162 is one too)
-      std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
-      if (new_to_old) {
-        a = old_to_new[a];
-        b = old_to_new[b];
-        if (a > b) {
-          std::swap(a, b);
-          s = -s;  // the displacement of j relative to i is minus that of i relative to j
+  constexpr std::size_t kChunk = 64;  // (small enough that the tests' few hundred beads span several)
+  const std::size_t chunks = (rows + kChunk - 1) / kChunk;
+  const auto has_history = [&](std::uint32_t k) {
+    return pairs.shear.get(k) != Vec3::Zero();  // (not squaredNorm: a history below 1e-162 is one too)
+  };
+  std::vector<std::size_t> chunk_start(chunks + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::size_t count = 0;
+    for (std::size_t i = c * kChunk; i < std::min(rows, (c + 1) * kChunk); ++i)
+      for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) count += has_history(k);
+    chunk_start[c + 1] = count;
+  }
+  for (std::size_t c = 0; c < chunks; ++c) chunk_start[c + 1] += chunk_start[c];
+  out.resize(chunk_start[chunks]);  // (no clear first: only the entries beyond the old size are initialised)
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::size_t at = chunk_start[c];
+    for (std::size_t i = c * kChunk; i < std::min(rows, (c + 1) * kChunk); ++i) {
+      for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
+        if (!has_history(k)) continue;
+        Vec3 s = pairs.shear.get(k);
+        std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
+        if (new_to_old) {
+          a = old_to_new[a];
+          b = old_to_new[b];
+          if (a > b) {
+            std::swap(a, b);
+            s = -s;  // the displacement of j relative to i is minus that of i relative to j
+          }
         }
+        out[at++] = {a, b, s};
       }
-      out.push_back({a, b, s});
     }
   }
   if (new_to_old) {
