@@ -136,7 +136,7 @@ struct Simulation::ForceStep {
   const decltype(std::declval<const Sizes&>().per_inertia(0.0)) inverse_inertia;
 
   ForceStep(Simulation& s, const ActiveWalls& active, const Sizes& bead_sizes, double kick,
-            bool drift)
+            bool drift, bool measure_displacement)
       : sim(s),
         view(s.particles_, s.neighbors_.pairs(), s.wall_records_, s.position_at_build_),
         walls(active),
@@ -148,7 +148,7 @@ struct Simulation::ForceStep {
         kick_per_mass(bead_sizes.per_mass(kick)),
         kick_per_inertia(bead_sizes.per_inertia(kick)),
         drift_next(drift && kick != 0.0),
-        drift_measures_displacement(s.drift_measures_displacement()),
+        drift_measures_displacement(measure_displacement),
         inverse_mass(bead_sizes.per_mass(1.0)),
         inverse_inertia(bead_sizes.per_inertia(1.0)) {}
 
@@ -306,10 +306,13 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, d
     workspaces_.resize(team, ForceWorkspace{ContactBatch(kernel_isa_), {}});
   balance_.prepare(team, blocks);
   double max_displacement_sq = 0.0, max_speed_sq = 0.0;
+  // (Decided after select_contacts: a rebuild there resets the bound.)
+  const bool measure_displacement = drift_measures_displacement();
 #pragma omp parallel num_threads(static_cast <int>(team)) \
     reduction(max : max_displacement_sq, max_speed_sq)
   {
-    const ForceStep<Sizes> step(*this, walls, sizes, closing_kick, drift_next);
+    const ForceStep<Sizes> step(*this, walls, sizes, closing_kick, drift_next,
+                                measure_displacement);
     detail::DriftExtent drift_extent;  // of this thread's beads gathered before the barrier
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
     ForceWorkspace& workspace = workspaces_[thread];
@@ -335,9 +338,7 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, d
         step.scatter(workspace.batch, first, last, block_first, own_first_contact, deferred,
                      gathered);
       }
-      drift_extent.speed_sq = std::max(drift_extent.speed_sq, gathered.drift_extent.speed_sq);
-      drift_extent.displacement_sq =
-          std::max(drift_extent.displacement_sq, gathered.drift_extent.displacement_sq);
+      drift_extent.include(gathered.drift_extent);
       balance_.record(range, omp_get_wtime() - started);
     }
 #pragma omp barrier
@@ -347,14 +348,14 @@ void Simulation::evaluate_forces(const Sizes& sizes, const ActiveWalls& walls, d
     for (const std::uint32_t i : deferred)
       step.gather_with_walls_and_kick(i, step.view.force_on[i], step.view.torque_on[i],
                                       after_barrier);
-    const detail::DriftExtent& deferred_extent = after_barrier.drift_extent;
+    drift_extent.include(after_barrier.drift_extent);
     // The balance counts this thread's work on both sides of the barrier, not its wait.
     balance_.record(thread, omp_get_wtime() - resumed);
-    max_displacement_sq = std::max(drift_extent.displacement_sq, deferred_extent.displacement_sq);
-    max_speed_sq = std::max(drift_extent.speed_sq, deferred_extent.speed_sq);
+    max_displacement_sq = drift_extent.displacement_sq;
+    max_speed_sq = drift_extent.speed_sq;
   }
   balance_.end_step();
-  drifted_extent_ = {max_speed_sq, max_displacement_sq, drift_measures_displacement()};
+  drifted_extent_ = {max_speed_sq, max_displacement_sq, measure_displacement};
 }
 
 }  // namespace siloscope::dem

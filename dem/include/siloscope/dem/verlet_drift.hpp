@@ -1,9 +1,10 @@
 // Velocity Verlet's opening half kick and drift of one bead, with the forces of the last
 // evaluation: v += (dt/2) F/m, w += (dt/2) T/I, x += dt v (docs/physics.md, Integration). It also
 // notes the bead's speed and, when its extent asks for it, its displacement since the neighbour
-// build: their largest values decide the lists' renewal. Simulation::step runs it as a pass over all beads; Simulation::run
-// runs it inside the force loop, for the next step, right after a bead's closing kick, while the
-// bead is in cache. Both give it the same values in the same order: the same bits.
+// build: their largest values decide the lists' renewal. Simulation::step runs it as a pass over
+// all beads; Simulation::run runs it inside the force loop, for the next step, right after a
+// bead's closing kick, while the bead is in cache. Both give it the same values in the same
+// order: the same bits.
 #pragma once
 
 #include <algorithm>
@@ -19,6 +20,11 @@ struct DriftExtent {
   double speed_sq = 0.0;
   double displacement_sq = 0.0;
   bool measured = false;
+
+  void include(const DriftExtent& other) {
+    speed_sq = std::max(speed_sq, other.speed_sq);
+    displacement_sq = std::max(displacement_sq, other.displacement_sq);
+  }
 };
 
 template <class PerMass, class PerInertia>
