@@ -59,10 +59,9 @@ void Simulation::compute_forces(double closing_kick, bool drift_next) {
   select_contacts();
   const ActiveWalls walls = renew_wall_contacts();
   PairList& pl = neighbors_.pairs();
-  // Released after a run (release_pair_results): every pair of the list writes its result before
-  // any gather reads it.
-  if (pl.output.size() != pl.output_size())
-    pl.output.assign(pl.output_size(), PairList::Output{});
+  // Sized for the list just selected, or after release_pair_results, but not cleared: every pair
+  // of the list writes its result before any gather reads it.
+  resize_to_overwrite(pl.output, pl.output_size());
   with_bead_sizes(equal_beads_, particles_,
                   [&](const auto& sizes) { evaluate_forces(sizes, walls, closing_kick, drift_next); });
   forces_valid_ = true;

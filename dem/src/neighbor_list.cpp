@@ -1,10 +1,16 @@
 // Cell grid, half Verlet list and the transfer of contact history across rebuilds.
 #include "siloscope/dem/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <parallel/algorithm>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
+
+#include "siloscope/dem/ordered_compaction.hpp"
 
 namespace siloscope::dem {
 
@@ -66,68 +72,77 @@ namespace {
 using CarriedContact = NeighborList::SeedContact;
 
 // Into `out` (its storage reused: a run selects the contact list every ~50 steps), in row order.
-// Rows go in chunks over the threads, each chunk's contacts counted first and then written at
-// its own offset, so `out` is the same for any team (at 2e6 beads a serial copy took about a
-// sixth of a selection's time).
+// Rows go in chunks over the threads (ordered_compaction), so `out` is the same for any team (at
+// 2e6 beads a serial copy took about a sixth of a selection's time).
 void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* new_to_old,
                      std::size_t n, std::vector<CarriedContact>& out) {
   std::vector<std::uint32_t> old_to_new;
   if (new_to_old) {
     old_to_new.resize(n);
+#pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n; ++k) old_to_new[(*new_to_old)[k]] = static_cast<std::uint32_t>(k);
   }
-  // Rows exist for the particles present at the last build; ones added since have no history.
-  const std::size_t rows = pairs.row_count();
-  constexpr std::size_t kChunk = 64;  // (small enough that the tests' few hundred beads span several)
-  const std::size_t chunks = (rows + kChunk - 1) / kChunk;
   const auto has_history = [&](std::uint32_t k) {
     return pairs.shear.get(k) != Vec3::Zero();  // (not squaredNorm: a history below 1e-162 is one too)
   };
-  std::vector<std::size_t> chunk_start(chunks + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    std::size_t count = 0;
-    for (std::size_t i = c * kChunk; i < std::min(rows, (c + 1) * kChunk); ++i)
-      for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) count += has_history(k);
-    chunk_start[c + 1] = count;
-  }
-  for (std::size_t c = 0; c < chunks; ++c) chunk_start[c + 1] += chunk_start[c];
-  out.resize(chunk_start[chunks]);  // (no clear first: only the entries beyond the old size are initialised)
-#pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    std::size_t at = chunk_start[c];
-    for (std::size_t i = c * kChunk; i < std::min(rows, (c + 1) * kChunk); ++i) {
-      for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
-        if (!has_history(k)) continue;
-        Vec3 s = pairs.shear.get(k);
-        std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
-        if (new_to_old) {
-          a = old_to_new[a];
-          b = old_to_new[b];
-          if (a > b) {
-            std::swap(a, b);
-            s = -s;  // the displacement of j relative to i is minus that of i relative to j
+  // Rows exist for the particles present at the last build; ones added since have no history.
+  // (Chunks of 64 rows: small enough that the tests' few hundred beads span several.)
+  ordered_compaction(
+      pairs.row_count(), 64,
+      [&](std::size_t i) {
+        std::size_t count = 0;
+        for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k)
+          count += has_history(k);
+        return count;
+      },
+      // (No clear first: only the entries beyond the old size are initialised.)
+      [&](std::size_t total) { out.resize(total); },
+      [&](std::size_t i, std::size_t at) {
+        for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
+          if (!has_history(k)) continue;
+          Vec3 s = pairs.shear.get(k);
+          std::uint32_t a = static_cast<std::uint32_t>(i), b = pairs.partner[k];
+          if (new_to_old) {
+            a = old_to_new[a];
+            b = old_to_new[b];
+            if (a > b) {
+              std::swap(a, b);
+              s = -s;  // the displacement of j relative to i is minus that of i relative to j
+            }
           }
+          out[at++] = {a, b, s};
         }
-        out[at++] = {a, b, s};
-      }
-    }
-  }
+        return at;
+      });
   if (new_to_old) {
-    std::sort(out.begin(), out.end(), [](const CarriedContact& l, const CarriedContact& r) {
-      return std::tie(l.first, l.second) < std::tie(r.first, r.second);
-    });
+    // The pairs are distinct, so any sort gives this order: the threads share it.
+    __gnu_parallel::sort(out.begin(), out.end(),
+                         [](const CarriedContact& l, const CarriedContact& r) {
+                           return std::tie(l.first, l.second) < std::tie(r.first, r.second);
+                         });
   }
+}
+
+// This thread's share [first, last) of `count` items, the shares in thread order (called inside
+// a parallel region).
+std::pair<std::size_t, std::size_t> own_share(std::size_t count) {
+  const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+  const auto team = static_cast<std::size_t>(omp_get_num_threads());
+  return {count * thread / team, count * (thread + 1) / team};
 }
 
 }  // namespace
 
 void NeighborList::rebuild(const Particles& particles, double skin,
                            const std::vector<std::uint32_t>* new_to_old, double contact_skin) {
-  std::vector<CarriedContact> carried;
-  active_contacts(pairs_, new_to_old, particles.size(), carried);
-  pairs_ = PairList{};  // the old list is not needed any more: peak memory is one list, not two
-  build(particles, skin, carried, contact_skin);
+  // (Into select_contacts' storage: a rebuild's copy is as large as a selection's.)
+  active_contacts(pairs_, new_to_old, particles.size(), carried_);
+  // The old Verlet list is not needed any more: peak memory is one list, not two. The contact
+  // list's arrays keep their storage for the next one (select overwrites every entry), which
+  // saves faulting in and clearing the largest arrays of a run at each rebuild.
+  std::vector<std::uint32_t>().swap(pairs_.row_start);
+  std::vector<std::uint32_t>().swap(pairs_.candidate);
+  build(particles, skin, carried_, contact_skin);
 }
 
 void NeighborList::rebuild_with_history(const Particles& particles, double skin,
@@ -145,6 +160,8 @@ void NeighborList::rebuild_with_history(const Particles& particles, double skin,
                                ") is given twice; the restart state is damaged");
   }
   build(particles, skin, contacts, std::numeric_limits<double>::infinity());
+  // The results of a restored list start at zero (an open pair's) until the next evaluation.
+  reassign(pairs_.output, pairs_.output_size(), PairList::Output{});
 }
 
 void NeighborList::build(const Particles& particles, double skin,
@@ -158,8 +175,7 @@ void NeighborList::build(const Particles& particles, double skin,
 
   const auto& x = particles.position;
   const auto& a = particles.radius;
-  PairList next;
-  next.row_start.assign(n + 1, 0);
+  std::vector<std::uint32_t> row_start(n + 1, 0), candidate;  // the Verlet list (PairList)
 
   // Two passes (count, fill) so each row is written by one thread: deterministic for any team.
   auto visit = [&](std::size_t i, auto&& emit) {
@@ -204,17 +220,18 @@ void NeighborList::build(const Particles& particles, double skin,
       const std::size_t row_first = partners.size();
       visit(i, [&](std::uint32_t j) { partners.push_back(j); });
       std::sort(partners.begin() + static_cast<std::ptrdiff_t>(row_first), partners.end());
-      next.row_start[i + 1] = static_cast<std::uint32_t>(partners.size() - row_first);
+      row_start[i + 1] = static_cast<std::uint32_t>(partners.size() - row_first);
     }
   }
-  for (std::size_t i = 0; i < n; ++i) next.row_start[i + 1] += next.row_start[i];
-  next.candidate.resize(next.row_start[n]);
+  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+  candidate.resize(row_start[n]);
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < chunks; ++c) {
-    std::copy(found[c].begin(), found[c].end(), next.candidate.begin() + next.row_start[c * kChunk]);
+    std::copy(found[c].begin(), found[c].end(), candidate.begin() + row_start[c * kChunk]);
     std::vector<std::uint32_t>().swap(found[c]);
   }
-  pairs_ = std::move(next);
+  pairs_.row_start = std::move(row_start);
+  pairs_.candidate = std::move(candidate);
   ++rebuilds_;
   const std::size_t lost = select(particles, contact_skin, carried);
   if (lost > 0) {
@@ -238,16 +255,28 @@ std::size_t NeighborList::select(const Particles& particles, double contact_skin
   const std::size_t n = pl.row_start.size() - 1;
   const auto& x = particles.position;
   const auto& a = particles.radius;
-  std::vector<std::uint32_t> carried_start(n + 1, 0);
-  for (const CarriedContact& c : carried) ++carried_start[c.first + 1];
-  for (std::size_t i = 0; i < n; ++i) carried_start[i + 1] += carried_start[i];
+  // Row i's carried pairs: [carried_start[i], carried_start[i + 1]) (`carried` is sorted by pair).
+  std::vector<std::uint32_t> carried_start(n + 1);
+#pragma omp parallel
+  {
+    const auto [first, last] = own_share(n);
+    auto h = static_cast<std::size_t>(
+        std::partition_point(carried.begin(), carried.end(),
+                             [&](const CarriedContact& c) { return c.first < first; }) -
+        carried.begin());
+    for (std::size_t i = first; i < last; ++i) {
+      carried_start[i] = static_cast<std::uint32_t>(h);
+      while (h < carried.size() && carried[h].first == i) ++h;
+    }
+  }
+  carried_start[n] = static_cast<std::uint32_t>(carried.size());
   const auto selected = [&](const Vec3& x_i, double a_i, std::uint32_t j) {
     const double cut = a_i + a[j] + contact_skin;
     return (x_i - x[j]).squaredNorm() < cut * cut;
   };
   // Count, then lay out (each block of rows from a whole block of lanes on), then fill: each row
   // is written by one thread, and the list is the same for any team.
-  pl.contact_end.assign(n, 0);
+  pl.contact_end.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
@@ -256,7 +285,7 @@ std::size_t NeighborList::select(const Particles& particles, double contact_skin
     pl.contact_end[i] = count;
   }
   const auto whole_blocks = [](std::size_t c) { return (c + kContactBlock - 1) / kContactBlock * kContactBlock; };
-  pl.contact_start.assign(n + 1, 0);
+  pl.contact_start.resize(n + 1);
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (i % PairList::kRowsPerBlock == 0) total = whole_blocks(total);
@@ -267,8 +296,10 @@ std::size_t NeighborList::select(const Particles& particles, double contact_skin
   }
   total = whole_blocks(total);
   pl.contact_start[n] = static_cast<std::uint32_t>(total);
-  reassign(pl.partner, total, 0u);
-  pl.shear.assign(total);
+  // Every entry is written below, the padding too (by the row before it), so neither array is
+  // cleared first.
+  resize_to_overwrite(pl.partner, total);
+  pl.shear.resize_to_overwrite(total);
   std::size_t lost = 0;
 #pragma omp parallel for schedule(static) reduction(+ : lost)
   for (std::size_t i = 0; i < n; ++i) {
@@ -282,35 +313,85 @@ std::size_t NeighborList::select(const Particles& particles, double contact_skin
       const bool has_history = h < carried_start[i + 1] && carried[h].second == j;
       if (selected(x_i, a_i, j)) {
         pl.partner[c] = j;
-        if (has_history) pl.shear.set(c, carried[h].shear);
+        pl.shear.set(c, has_history ? carried[h].shear : Vec3::Zero());
         ++c;
       }
       h += has_history ? 1 : 0;
     }
     lost += carried_start[i + 1] - h;
+    // The padding up to the next row's block: no pair's, zero.
+    for (; c < pl.contact_start[i + 1]; ++c) {
+      pl.partner[c] = 0;
+      pl.shear.set(c, Vec3::Zero());
+    }
   }
   build_incoming();
   return lost;
 }
 
-// The incoming view, filled in pair order so it is the same for every thread count; each
-// particle's entries ascend (compute_forces relies on the first being the earliest row's).
+// The incoming view: partner j's entries are the contacts of rows i < j with partner j, in pair
+// order (compute_forces relies on the first being the earliest row's). Each thread owns a range
+// of partners and walks, in pair order, only the rows that can hold one of them: from the first
+// row block whose largest partner reaches the range (in a spatially sorted packing, a few cell
+// layers before it) up to the range's end. So every entry list is written by one thread in the
+// serial transpose's order: the view is the same for any team.
 void NeighborList::build_incoming() {
   PairList& pl = pairs_;
   const std::size_t n = pl.row_count();
-  pl.incoming_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) ++pl.incoming_start[pl.partner[k] + 1];
-  for (std::size_t i = 0; i < n; ++i) pl.incoming_start[i + 1] += pl.incoming_start[i];
-  const std::size_t total = pl.incoming_start[n];
-  reassign(pl.incoming_pair, total, 0u);
-  // The results start at zero (an open pair's); the next evaluation writes them all.
-  reassign(pl.output, pl.output_size(), PairList::Output{});
-  std::vector<std::uint32_t> fill(pl.incoming_start.begin(), pl.incoming_start.end() - 1);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
-      pl.incoming_pair[fill[pl.partner[k]]++] = k;
+  constexpr std::size_t kBlock = PairList::kRowsPerBlock;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::uint32_t> reach(blocks);  // the largest partner of the rows up to block b's end
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::uint32_t largest = 0;
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+      if (pl.contact_end[i] > pl.contact_start[i])
+        largest = std::max(largest, pl.partner[pl.contact_end[i] - 1]);
+    reach[b] = largest;
+  }
+  for (std::size_t b = 1; b < blocks; ++b) reach[b] = std::max(reach[b], reach[b - 1]);
+  pl.incoming_start.resize(n + 1);
+  pl.incoming_start[0] = 0;
+  std::vector<std::size_t> share_total;
+#pragma omp parallel
+  {
+    const auto [first, last] = own_share(n);
+    const std::size_t rows_from =
+        kBlock * static_cast<std::size_t>(std::lower_bound(reach.begin(), reach.end(), first) -
+                                          reach.begin());
+    // Calls visit(j, k) for the contacts with a partner in [first, last), in pair order.
+    const auto walk = [&](auto&& visit) {
+      for (std::size_t i = rows_from; i < last; ++i)
+        for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
+          const std::uint32_t j = pl.partner[k];
+          if (j >= first && j < last) visit(j, k);
+        }
+    };
+    // Counts, then the starts: this range's running sum after the ranges before it.
+    std::vector<std::uint32_t> cursor(last - first, 0);
+    walk([&](std::uint32_t j, std::uint32_t) { ++cursor[j - first]; });
+#pragma omp single
+    share_total.assign(static_cast<std::size_t>(omp_get_num_threads()) + 1, 0);
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    std::size_t own = 0;
+    for (std::uint32_t count : cursor) own += count;
+    share_total[thread + 1] = own;
+#pragma omp barrier
+    std::size_t at = 0;
+    for (std::size_t t = 0; t <= thread; ++t) at += share_total[t];
+    for (std::size_t j = first; j < last; ++j) {
+      const std::uint32_t count = cursor[j - first];
+      cursor[j - first] = static_cast<std::uint32_t>(at);
+      at += count;
+      pl.incoming_start[j + 1] = static_cast<std::uint32_t>(at);
     }
+#pragma omp single
+    {
+      std::size_t total = 0;
+      for (std::size_t t : share_total) total += t;
+      resize_to_overwrite(pl.incoming_pair, total);  // every entry is written below
+    }
+    walk([&](std::uint32_t j, std::uint32_t k) { pl.incoming_pair[cursor[j - first]++] = k; });
   }
 }
 

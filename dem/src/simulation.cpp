@@ -2,17 +2,19 @@
 // lists, and the state for restarts. The force evaluation is force_step.cpp.
 #include "siloscope/dem/simulation.hpp"
 
-#include "siloscope/dem/bead_sizes.hpp"
-#include "siloscope/dem/verlet_drift.hpp"
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-#include <omp.h>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "siloscope/dem/bead_sizes.hpp"
+#include "siloscope/dem/ordered_compaction.hpp"
+#include "siloscope/dem/verlet_drift.hpp"
 
 namespace siloscope::dem {
 
@@ -57,8 +59,14 @@ void Simulation::rebuild_neighbors() {
 
 double Simulation::next_contact_skin() {
   double top_speed_sq = 0.0, farthest = 0.0;
-  for (const Vec3& v : particles_.velocity) top_speed_sq = std::max(top_speed_sq, v.squaredNorm());
-  for (const Vec3& x : particles_.position) farthest = std::max(farthest, x.cwiseAbs().maxCoeff());
+  const std::size_t n = particles_.size();
+  const Vec3* const v = particles_.velocity.data();
+  const Vec3* const x = particles_.position.data();
+#pragma omp parallel for schedule(static) reduction(max : top_speed_sq, farthest)
+  for (std::size_t i = 0; i < n; ++i) {
+    top_speed_sq = std::max(top_speed_sq, v[i].squaredNorm());
+    farthest = std::max(farthest, x[i].cwiseAbs().maxCoeff());
+  }
   // x += dt v rounds each coordinate by up to half an ulp of it, whatever v is; the list's bound
   // adds a generous 2 ulp per step of the largest coordinate it can reach (plus the skin).
   contact_rounding_per_step_ = 2.0 * std::numeric_limits<double>::epsilon() * (farthest + settings_.skin);
@@ -88,19 +96,35 @@ void Simulation::build_wall_contacts(std::size_t k, History&& history) {
   const std::size_t n = particles_.size();
   WallContactList list;
   list.wall_position_at_build = wall.position;
-  list.record_of.assign(n, -1);
+  list.record_of.resize(n);
   // A bead at least a + skin from the wall (with a margin for rounding) cannot touch it before
   // this list is built again; one with history is kept whatever the geometry says.
   const double reach = settings_.skin * (1.0 + 1e-9);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::optional<WallHistory> carried = history(i);
-    if (!carried && wall.clearly_apart(position_at_build_[i], particles_.radius[i] + reach)) continue;
-    list.record_of[i] = static_cast<std::int32_t>(list.bead.size());
-    list.bead.push_back(static_cast<std::uint32_t>(i));
-    list.shear.push_back(carried ? carried->shear : Vec3::Zero());
-    list.force.push_back(carried ? carried->force : Vec3::Zero());
-    list.touching.push_back(carried ? 1 : 0);
-  }
+  const auto listed = [&](std::size_t i) {
+    return history(i) || !wall.clearly_apart(position_at_build_[i], particles_.radius[i] + reach);
+  };
+  // The records in bead order, written by all the threads (the same list for any team).
+  ordered_compaction(
+      n, 1024, [&](std::size_t i) -> std::size_t { return listed(i) ? 1 : 0; },
+      [&](std::size_t records) {
+        list.bead.resize(records);
+        list.shear.resize(records);
+        list.force.resize(records);
+        list.touching.resize(records);
+      },
+      [&](std::size_t i, std::size_t r) {
+        if (!listed(i)) {
+          list.record_of[i] = -1;
+          return r;
+        }
+        const std::optional<WallHistory> carried = history(i);
+        list.record_of[i] = static_cast<std::int32_t>(r);
+        list.bead[r] = static_cast<std::uint32_t>(i);
+        list.shear[r] = carried ? carried->shear : Vec3::Zero();
+        list.force[r] = carried ? carried->force : Vec3::Zero();
+        list.touching[r] = carried ? 1 : 0;
+        return r + 1;
+      });
   wall_contacts_[k] = std::move(list);
 }
 
@@ -124,11 +148,9 @@ void Simulation::rebuild_wall_contacts(const std::vector<std::uint32_t>* new_to_
 
 void Simulation::note_wall_records() {
   wall_records_.assign(particles_.size(), 0);
-  for (std::size_t k = 0; k < kWallCount; ++k) {
-    const std::vector<std::int32_t>& record_of = wall_contacts_[k].record_of;
-    for (std::size_t i = 0; i < record_of.size(); ++i)
-      if (record_of[i] >= 0) wall_records_[i] |= static_cast<std::uint8_t>(1u << k);
-  }
+  for (std::size_t k = 0; k < kWallCount; ++k)
+    for (const std::uint32_t i : wall_contacts_[k].bead)
+      wall_records_[i] |= static_cast<std::uint8_t>(1u << k);
 }
 
 namespace {

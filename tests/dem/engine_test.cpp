@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -103,6 +104,88 @@ TEST(NeighborList, RowsAreExactlyThePairsWithinTheSkinOnAnyTeam) {
     EXPECT_GT(rows_with_pairs, p.size() / 2);
     if (threads == 1) first_team = pl.candidate;
     else EXPECT_EQ(pl.candidate, first_team);
+  }
+  omp_set_num_threads(team);
+}
+
+// The contact list selected from a Verlet list, with the histories carried into it, and its
+// incoming view, against what a serial walk gives: in a random box whose indices are in no
+// spatial order (each team member's partner range is then reached from rows far before it), and
+// in the same box sorted by cell (the range is reached a few layers before), on teams of 1, 2
+// and 3. Every selected pair keeps its seeded history; every partner's incoming entries are its
+// contacts in pair order. (A lost ordering, a wrong range start or a missed pair fails it.)
+TEST(ContactList, SelectionAndIncomingViewAreTheSerialOnesOnAnyTeam) {
+  Particles box;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int k = 0; k < 4000; ++k)
+    box.add(Vec3(13 * u(rng), 13 * u(rng), 13 * u(rng)), Vec3::Zero(), 0.4 + 0.2 * u(rng), 1.0, k);
+  const double skin = 0.3, contact_skin = 0.1;
+  const int team = omp_get_max_threads();
+  for (const bool sorted : {false, true}) {
+    Particles p = box;
+    if (sorted) {
+      NeighborList grid;
+      permute(p, grid.spatial_order(p, skin));
+    }
+    // Histories seeded on a third of the Verlet pairs (a restart's), by pair.
+    std::vector<NeighborList::SeedContact> seeds;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j)
+        if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j] + skin &&
+            u(rng) < 1.0 / 3.0)
+          seeds.push_back({i, j, Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)});
+    std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> seeded;
+    for (const auto& c : seeds) seeded[{c.first, c.second}] = c.shear;
+    std::vector<std::uint32_t> first_partners, first_incoming;
+    for (int threads : {1, 2, 3}) {
+      omp_set_num_threads(threads);
+      NeighborList list;
+      list.rebuild_with_history(p, skin, seeds);
+      list.select_contacts(p, contact_skin);
+      const PairList& pl = list.pairs();
+      ASSERT_EQ(pl.row_count(), p.size());
+      std::vector<std::vector<std::uint32_t>> incoming(p.size());
+      std::vector<std::uint32_t> partners;
+      std::size_t with_history = 0;
+      for (std::uint32_t i = 0; i < p.size(); ++i) {
+        std::vector<std::uint32_t> expected;
+        for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+          const std::uint32_t j = pl.candidate[k];
+          if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j] + contact_skin)
+            expected.push_back(j);
+        }
+        const std::vector<std::uint32_t> row(pl.partner.begin() + pl.contact_start[i],
+                                             pl.partner.begin() + pl.contact_end[i]);
+        ASSERT_EQ(row, expected) << "row " << i << ", sorted " << sorted << ", " << threads
+                                 << " threads";
+        for (std::uint32_t k = pl.contact_start[i]; k < pl.contact_end[i]; ++k) {
+          const auto it = seeded.find({i, pl.partner[k]});
+          const Vec3 expected_shear = it == seeded.end() ? Vec3::Zero() : it->second;
+          ASSERT_EQ(pl.shear.get(k), expected_shear)
+              << "pair " << i << " " << pl.partner[k] << ", " << threads << " threads";
+          with_history += it == seeded.end() ? 0 : 1;
+          incoming[pl.partner[k]].push_back(k);
+          partners.push_back(pl.partner[k]);
+        }
+      }
+      EXPECT_GT(with_history, partners.size() / 5);
+      ASSERT_EQ(pl.incoming_start.size(), p.size() + 1);
+      ASSERT_EQ(pl.incoming_pair.size(), partners.size());
+      for (std::uint32_t j = 0; j < p.size(); ++j) {
+        const std::vector<std::uint32_t> view(pl.incoming_pair.begin() + pl.incoming_start[j],
+                                              pl.incoming_pair.begin() + pl.incoming_start[j + 1]);
+        ASSERT_EQ(view, incoming[j])
+            << "partner " << j << ", sorted " << sorted << ", " << threads << " threads";
+      }
+      if (threads == 1) {
+        first_partners = partners;
+        first_incoming = pl.incoming_pair;
+      } else {
+        EXPECT_EQ(partners, first_partners);
+        EXPECT_EQ(pl.incoming_pair, first_incoming);
+      }
+    }
   }
   omp_set_num_threads(team);
 }

@@ -6,6 +6,8 @@
 // operations, no fused multiply-add).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -67,17 +69,25 @@ constexpr std::size_t contact_offset(std::size_t q) {
 // (a history is not copied into the batch and back at every step).
 inline constexpr std::size_t kShearBlockSize = 3 * kContactBlock;  // doubles
 
-// `values` holding `size` copies of `value`; one that must grow gets a new array with the old one
-// freed first (assign would hold both at once: a run's memory peak is set where the contact list
-// is selected), and 1/8 more room, so that a list that grows a little at each selection is not
-// allocated (and its pages faulted in) again each time.
-template <class Vector, class Value>
-void reassign(Vector& values, std::size_t size, const Value& value) {
+// `values` resized to `size`, the entries it keeps left as they are (the caller overwrites them
+// all). One that must grow gets a new array with the old one freed first (growing in place would
+// hold both at once: a run's memory peak is set where the contact list is selected), and 1/8
+// more room, so that a list that grows a little at each selection is not allocated (and its
+// pages faulted in) again each time.
+template <class Vector>
+void resize_to_overwrite(Vector& values, std::size_t size) {
   if (size > values.capacity()) {
     Vector().swap(values);
     values.reserve(size + size / 8);
   }
-  values.assign(size, value);
+  values.resize(size);
+}
+
+// `values` holding `size` copies of `value` (its storage grown as resize_to_overwrite does).
+template <class Vector, class Value>
+void reassign(Vector& values, std::size_t size, const Value& value) {
+  resize_to_overwrite(values, size);
+  std::fill(values.begin(), values.end(), value);
 }
 
 constexpr std::size_t shear_offset(std::size_t c) {
@@ -86,8 +96,11 @@ constexpr std::size_t shear_offset(std::size_t c) {
 class ShearLanes {
  public:
   // Room for `contacts` (rounded up to whole blocks), all zero (reassign).
-  void assign(std::size_t contacts) {
-    reassign(blocks_, (contacts + kContactBlock - 1) / kContactBlock, Block{});
+  void assign(std::size_t contacts) { reassign(blocks_, block_count(contacts), Block{}); }
+  // Room for `contacts` (rounded up to whole blocks), the lanes left as they are: the caller
+  // writes every one of them.
+  void resize_to_overwrite(std::size_t contacts) {
+    dem::resize_to_overwrite(blocks_, block_count(contacts));
   }
   Vec3 get(std::size_t c) const {
     const double* s = lanes() + shear_offset(c);
@@ -108,6 +121,9 @@ class ShearLanes {
   struct alignas(64) Block {
     double values[kShearBlockSize] = {};
   };
+  static std::size_t block_count(std::size_t contacts) {
+    return (contacts + kContactBlock - 1) / kContactBlock;
+  }
   std::vector<Block> blocks_;
 };
 
