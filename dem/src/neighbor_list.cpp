@@ -18,11 +18,22 @@ void CellGrid::build(const std::vector<Vec3>& x, double cell_size) {
   const std::size_t n = x.size();
   Vec3 lo = Vec3::Constant(0.0), hi = Vec3::Constant(0.0);
   if (n > 0) {
-    lo = hi = x[0];
-    for (const Vec3& p : x) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+    double lo_x = x[0].x(), lo_y = x[0].y(), lo_z = x[0].z();
+    double hi_x = lo_x, hi_y = lo_y, hi_z = lo_z;
+#pragma omp parallel for schedule(static) reduction(min                 \
+                                                    : lo_x, lo_y, lo_z) \
+    reduction(max                                                       \
+              : hi_x, hi_y, hi_z)
+    for (std::size_t i = 0; i < n; ++i) {
+      lo_x = std::min(lo_x, x[i].x());
+      lo_y = std::min(lo_y, x[i].y());
+      lo_z = std::min(lo_z, x[i].z());
+      hi_x = std::max(hi_x, x[i].x());
+      hi_y = std::max(hi_y, x[i].y());
+      hi_z = std::max(hi_z, x[i].z());
     }
+    lo = Vec3(lo_x, lo_y, lo_z);
+    hi = Vec3(hi_x, hi_y, hi_z);
   }
   origin = lo;
   inverse_cell = 1.0 / cell_size;
@@ -45,15 +56,17 @@ void CellGrid::build(const std::vector<Vec3>& x, double cell_size) {
   nz = d[2];
 
   cell_of.resize(n);
-  cell_start.assign(cell_count() + 1, 0);
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 r = (x[i] - origin) * inverse_cell;
     const int cx = std::min(nx - 1, static_cast<int>(r.x()));
     const int cy = std::min(ny - 1, static_cast<int>(r.y()));
     const int cz = std::min(nz - 1, static_cast<int>(r.z()));
     cell_of[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(cz) * ny + cy) * nx + cx);
-    ++cell_start[cell_of[i] + 1];
   }
+  // (The counting sort stays serial: it keeps each cell's members in index order.)
+  cell_start.assign(cell_count() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
   for (std::size_t c = 0; c < cell_count(); ++c) cell_start[c + 1] += cell_start[c];
   members.resize(n);
   std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);

@@ -39,7 +39,9 @@ struct Particles {
 template <class T>
 void permute(std::vector<T>& values, const std::vector<std::uint32_t>& new_to_old) {
   std::vector<T> out(values.size());
-  for (std::size_t k = 0; k < new_to_old.size(); ++k) out[k] = values[new_to_old[k]];
+  const std::size_t n = new_to_old.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) out[k] = values[new_to_old[k]];
   values.swap(out);
 }
 
