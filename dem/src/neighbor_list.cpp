@@ -108,8 +108,9 @@ void active_contacts(const PairList& pairs, const std::vector<std::uint32_t>* ne
           count += has_history(k);
         return count;
       },
-      // (No clear first: only the entries beyond the old size are initialised.)
-      [&](std::size_t total) { out.resize(total); },
+      // (Every entry is written below. A plain resize would grow the storage to twice its size,
+      // and this copy, kept for the next selection, is one of a run's largest arrays.)
+      [&](std::size_t total) { resize_to_overwrite(out, total); },
       [&](std::size_t i, std::size_t at) {
         for (std::uint32_t k = pairs.contact_start[i]; k < pairs.contact_end[i]; ++k) {
           if (!has_history(k)) continue;
@@ -150,11 +151,7 @@ void NeighborList::rebuild(const Particles& particles, double skin,
                            const std::vector<std::uint32_t>* new_to_old, double contact_skin) {
   // (Into select_contacts' storage: a rebuild's copy is as large as a selection's.)
   active_contacts(pairs_, new_to_old, particles.size(), carried_);
-  // The old Verlet list is not needed any more: peak memory is one list, not two. The contact
-  // list's arrays keep their storage for the next one (select overwrites every entry), which
-  // saves faulting in and clearing the largest arrays of a run at each rebuild.
-  std::vector<std::uint32_t>().swap(pairs_.row_start);
-  std::vector<std::uint32_t>().swap(pairs_.candidate);
+  pairs_ = PairList{};  // the old list is not needed any more: peak memory is one list, not two
   build(particles, skin, carried_, contact_skin);
 }
 

@@ -52,9 +52,18 @@ void Simulation::rebuild_neighbors() {
   neighbors_.rebuild(particles_, settings_.skin, sort ? &order : nullptr, contact_skin_);
   contact_drift_ = 0.0;
   build_drift_ = 0.0;
-  position_at_build_ = particles_.position;
+  copy_positions_at_build();
   rebuild_wall_contacts(sort ? &order : nullptr);
   needs_rebuild_ = false;
+}
+
+void Simulation::copy_positions_at_build() {
+  const std::size_t n = particles_.size();
+  position_at_build_.resize(n);
+  const Vec3* const x = particles_.position.data();
+  Vec3* const at_build = position_at_build_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) at_build[i] = x[i];
 }
 
 double Simulation::next_contact_skin() {
@@ -78,10 +87,14 @@ double Simulation::next_contact_skin() {
 void Simulation::find_equal_beads() {
   const Particles& p = particles_;
   equal_beads_.reset();
-  if (p.size() == 0) return;
-  for (std::size_t i = 1; i < p.size(); ++i)
-    if (p.radius[i] != p.radius[0] || p.mass[i] != p.mass[0]) return;
-  equal_beads_ = EqualBeads{p.radius[0], p.mass[0]};
+  const std::size_t n = p.size();
+  if (n == 0) return;
+  const double* const radius = p.radius.data();
+  const double* const mass = p.mass.data();
+  bool equal = true;
+#pragma omp parallel for schedule(static) reduction(&& : equal)
+  for (std::size_t i = 1; i < n; ++i) equal = equal && radius[i] == radius[0] && mass[i] == mass[0];
+  if (equal) equal_beads_ = EqualBeads{radius[0], mass[0]};
 }
 
 namespace {

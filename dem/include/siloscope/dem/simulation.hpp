@@ -128,6 +128,7 @@ class Simulation {
 
  private:
   void rebuild_neighbors();
+  void copy_positions_at_build();  // position_at_build_ = the positions, on all threads
   // Forces and torques of the current positions; with closing_kick = dt/2 (inside step()) also
   // velocity Verlet's second half kick with them. Its steps are in force_step.cpp.
   // With drift_next as well, each bead's opening half kick and drift of the next step right after
