@@ -27,7 +27,8 @@
 #   peak RSS per particle = (sum over ranks of the peak RSS) / N   (GNU time, %M)
 #   and (peak RSS - start-up RSS) / N, the start-up RSS being that of the code run with no
 #   particles (`dem keys`; `lmp -in /dev/null` on as many ranks): what the particles cost
-# with the Siloscope/LAMMPS ratio and the parallel efficiency P(T)/(T P(1)), as a Markdown
+# with the Siloscope/LAMMPS ratio and the parallel efficiency P(T)/(T P(1)) (of the medians, and
+# the median over rounds of each round's own: its runs are minutes apart), as a Markdown
 # table; then the physics after the first repeat's 1-rank / 1-thread runs: apparent mass and
 # sigma_zz profile (motion; the profile at N <= 20000 only), mean kinetic energy per bead
 # (every stage). --seed-packings: the scatter of LAMMPS's motion results at N = 20000 over
@@ -314,6 +315,20 @@ for line in open(res):
         order.append((int(n), stage))
     runs.setdefault(key, dict(steps=int(steps), v=[]))["v"].append(
         (float(ps), float(rss), float(loop), float(wall)))
+# The efficiency within each round (its T-thread run over T times its 1-thread run, which ran
+# minutes apart at most), then the median over rounds: on a host whose speed drifts between
+# rounds this is steadier than the ratio of the two medians.
+def paired_ratio(n, stage, t):  # Siloscope over LAMMPS within each round (adjacent runs)
+    s_runs, l_runs = runs.get((n, stage, "siloscope", t)), runs.get((n, stage, "lammps", t))
+    if not s_runs or not l_runs:
+        return None
+    return st.median(a[0] / b[0] for a, b in zip(s_runs["v"], l_runs["v"]))
+def paired_efficiency(n, stage, code, t):
+    one, many = runs.get((n, stage, code, 1)), runs.get((n, stage, code, t))
+    if not one or not many:
+        return None
+    effs = [b[0] / (t * a[0]) for a, b in zip(one["v"], many["v"])]
+    return st.median(effs) if effs else None
 med = {}
 for k, r in runs.items():
     v = r["v"]
@@ -323,14 +338,14 @@ threads = sorted({k[3] for k in med})
 records = []
 def fmt(x, f):
     return "n/a" if x is None else f % x
-print("\n| N | stage | code | threads / MPI ranks | steps | particle-steps/s (median) | runs | stage wall time (s) | parallel efficiency | peak RSS / particle (bytes) | (peak - start-up RSS) / particle (bytes) |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+print("\n| N | stage | code | threads / MPI ranks | steps | particle-steps/s (median) | runs | stage wall time (s) | parallel efficiency | peak RSS / particle (bytes) | (peak - start-up RSS) / particle (bytes) | efficiency, median of rounds |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for n, stage in order:
     for code, name in (("siloscope", "Siloscope"), ("lammps", "LAMMPS")):
         for t in threads:
             m = med.get((n, stage, code, t))
             if m is None:
-                print("| %d | %s | %s | %d | | n/a | 0 | | | | |" % (n, stage, name, t))
+                print("| %d | %s | %s | %d | | n/a | 0 | | | | | |" % (n, stage, name, t))
                 continue
             one = med.get((n, stage, code, 1))
             eff = m["ps"] / (t * one["ps"]) if one else None
@@ -341,19 +356,23 @@ for n, stage in order:
                        process_wall_time_s=m["wall"], peak_rss_bytes_per_particle=m["rss"] * 1024.0 / n,
                        net_rss_bytes_per_particle=None if base is None else (m["rss"] - base) * 1024.0 / n,
                        parallel_efficiency=eff,
+                       paired_parallel_efficiency=paired_efficiency(n, stage, code, t),
                        speed_ratio_to_lammps=m["ps"] / lam["ps"] if lam else None,
+                       paired_speed_ratio_to_lammps=paired_ratio(n, stage, t) if lam else None,
                        rss_ratio_to_lammps=m["rss"] / lam["rss"] if lam else None)
             records.append(rec)
-            print("| %d | %s | %s | %d | %d | %.4g | %d | %.4g | %s | %.0f | %s |" % (
+            print("| %d | %s | %s | %d | %d | %.4g | %d | %.4g | %s | %.0f | %s | %s |" % (
                 n, stage, name, t, m["steps"], m["ps"], m["runs"], m["loop"], fmt(eff, "%.2f"),
-                rec["peak_rss_bytes_per_particle"], fmt(rec["net_rss_bytes_per_particle"], "%.0f")))
+                rec["peak_rss_bytes_per_particle"], fmt(rec["net_rss_bytes_per_particle"], "%.0f"),
+                fmt(rec["paired_parallel_efficiency"], "%.2f")))
     for t in threads:
         s, l = med.get((n, stage, "siloscope", t)), med.get((n, stage, "lammps", t))
         if s and l:
-            print("| %d | %s | ratio Siloscope/LAMMPS | %d | | %.3f | | %.3f | | %.3f | |" % (
-                n, stage, t, s["ps"] / l["ps"], s["loop"] / l["loop"], s["rss"] / l["rss"]))
+            print("| %d | %s | ratio Siloscope/LAMMPS | %d | | %.3f | | %.3f | | %.3f | | %.3f |" % (
+                n, stage, t, s["ps"] / l["ps"], s["loop"] / l["loop"], s["rss"] / l["rss"],
+                paired_ratio(n, stage, t)))
         else:
-            print("| %d | %s | ratio Siloscope/LAMMPS | %d | | n/a | | | | n/a | |" % (n, stage, t))
+            print("| %d | %s | ratio Siloscope/LAMMPS | %d | | n/a | | | | n/a | | |" % (n, stage, t))
 if jpath:
     meta = dict(command=command, date_utc=datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ"),
                 machine=dict(nproc=int(nproc), cpu_model=cpu), git_commit=commit,
