@@ -38,6 +38,18 @@ Simulation cloud(int n, double skin, int sort_every, std::uint64_t seed = 3,
   return sim;
 }
 
+// `count` beads at rest, uniformly at random in a cube of `side` (overlaps allowed), radii
+// 0.4-0.6, indices in no spatial order.
+Particles random_box(int count, double side, std::uint64_t seed) {
+  Particles p;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int k = 0; k < count; ++k)
+    p.add(Vec3(side * u(rng), side * u(rng), side * u(rng)), Vec3::Zero(), 0.4 + 0.2 * u(rng), 1.0,
+          k);
+  return p;
+}
+
 std::vector<Vec3> by_id(const Simulation& sim) {
   std::vector<Vec3> out(sim.particles().size());
   for (std::size_t i = 0; i < out.size(); ++i) out[sim.particles().id[i]] = sim.particles().position[i];
@@ -76,11 +88,7 @@ TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
 // partners j > i closer than a_i + a_j + skin, ascending, and the same list on 1 and 2 threads.
 // 3000 beads: the build works in chunks of rows, and this spans several.
 TEST(NeighborList, RowsAreExactlyThePairsWithinTheSkinOnAnyTeam) {
-  Particles p;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int k = 0; k < 3000; ++k)
-    p.add(Vec3(12 * u(rng), 12 * u(rng), 12 * u(rng)), Vec3::Zero(), 0.4 + 0.2 * u(rng), 1.0, k);
+  const Particles p = random_box(3000, 12.0, 11);
   const double skin = 0.3;
   std::vector<std::vector<std::uint32_t>> expected(p.size());
   for (std::uint32_t i = 0; i < p.size(); ++i)
@@ -115,11 +123,9 @@ TEST(NeighborList, RowsAreExactlyThePairsWithinTheSkinOnAnyTeam) {
 // and 3. Every selected pair keeps its seeded history; every partner's incoming entries are its
 // contacts in pair order. (A lost ordering, a wrong range start or a missed pair fails it.)
 TEST(ContactList, SelectionAndIncomingViewAreTheSerialOnesOnAnyTeam) {
-  Particles box;
-  std::mt19937_64 rng(5);
+  const Particles box = random_box(4000, 13.0, 5);
+  std::mt19937_64 rng(6);
   std::uniform_real_distribution<double> u(0, 1);
-  for (int k = 0; k < 4000; ++k)
-    box.add(Vec3(13 * u(rng), 13 * u(rng), 13 * u(rng)), Vec3::Zero(), 0.4 + 0.2 * u(rng), 1.0, k);
   const double skin = 0.3, contact_skin = 0.1;
   const int team = omp_get_max_threads();
   for (const bool sorted : {false, true}) {
