@@ -114,7 +114,7 @@ class NeighborList {
   void build_incoming();
   CellGrid grid_;
   PairList pairs_;
-  std::vector<SeedContact> carried_;  // select_contacts' copy of the histories (storage reused)
+  std::vector<SeedContact> carried_;  // the histories copied out before a selection or rebuild (storage reused)
   std::size_t rebuilds_ = 0;
 };
 
